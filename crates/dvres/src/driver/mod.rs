@@ -1,0 +1,1 @@
+//! Drivers: closed-loop lateral control with preview and longitudinal speed control.

@@ -1,0 +1,1 @@
+//! Tire models: Magic Formula PAC2002 from `.tir` files, brush, linear, Burckhardt.

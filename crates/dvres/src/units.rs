@@ -1,0 +1,22 @@
+//! Physical constants and the only place km/h is converted.
+
+/// Standard gravity, m/s² (ISO 80000-3).
+pub const G_MPS2: f64 = 9.80665;
+
+/// Air density at sea level and 15 °C, kg/m³ (seed 002 table 1 uses 1.2).
+pub const AIR_DENSITY_KGPM3: f64 = 1.2;
+
+/// Telemetry period T of seed 002 eq. 10–11, s.
+pub const TELEMETRY_PERIOD_S: f64 = 0.01;
+
+/// Converts a speed in km/h to m/s.
+#[inline]
+pub fn kmh_to_mps(speed_kmh: f64) -> f64 {
+    speed_kmh / 3.6
+}
+
+/// Converts a speed in m/s to km/h.
+#[inline]
+pub fn mps_to_kmh(speed_mps: f64) -> f64 {
+    speed_mps * 3.6
+}

@@ -1,0 +1,1 @@
+//! Vehicles: parameters, the multi-axle full-vehicle model, the single-track model, classes.
