@@ -4,4 +4,8 @@
 //! renderers ([`report`]) and the command line ([`cli`]). All physics lives in [`dvres`].
 #![deny(missing_docs)]
 
+pub mod api;
 pub mod cli;
+pub mod jobs;
+pub mod report;
+pub mod store;

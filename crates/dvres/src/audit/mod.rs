@@ -1,8 +1,171 @@
-//! The audit: per curve × vehicle × condition metrics, limit speeds and a recommended speed.
+//! The audit: per curve × vehicle × condition metrics, limit speeds and a recommended speed
+//! (DESIGN §6).
+//!
+//! For every cell of the plan (curve × vehicle × surface condition) the audit drives the
+//! vehicle through the curve closed-loop ([`crate::driver::PreviewDriver`] on
+//! [`crate::sim::run`]): a run starts on the approach, max(100 m, 3 s × v) before the curve,
+//! at its target speed, and ends 50 m after it; metrics are taken over the curve window only
+//! ([`metrics`]). Limit speeds come from constant-speed runs ([`limits`], [`recommend`]), the
+//! design consistency from one run of a normal driver on its operating-speed profile.
+//!
+//! Cells are independent and run on rayon (feature `parallel`; serial without it); results
+//! are collected in plan order, and every run is deterministic, so the report is
+//! byte-identical whatever the thread count.
 
+pub mod aashto;
+pub mod condition;
+pub mod limits;
+pub mod metrics;
+pub mod recommend;
 pub mod report;
+mod run;
 
+pub use condition::{Condition, ConditionSurface};
+pub use metrics::{evaluate_run, RunEvaluation};
+pub use recommend::{consistency, recommend, LimitInputs, Recommendation};
 pub use report::{
     Assumptions, AuditReport, Consistency, Criterion, CurveReport, CurveResult, Limits, Outcome,
     RoadInfo, RunMetrics,
 };
+pub use run::{audit_cell, run_audit, simulate_curve, CurveRun};
+
+use serde::{Deserialize, Serialize};
+
+use crate::driver::{DriverClass, DriverError};
+use crate::sim::{ModelKind, SimError};
+use crate::vehicle::Vehicle;
+
+/// Options of an audit; every number of the report depends on them (echoed in `assumptions`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AuditOptions {
+    /// Side-friction safety margin δ (seed 002 eq. 12). Default 0.182.
+    pub safety_margin: f64,
+    /// Rollover criterion on |LTR| (seed 003). Default 0.8.
+    pub ltr_limit: f64,
+    /// Recommended speeds are rounded down to this step, km/h. Default 5.
+    pub speed_step_kmh: f64,
+    /// Highest speed searched, km/h (also capped by the vehicle's top speed). Default 160.
+    pub max_speed_kmh: f64,
+    /// Lowest speed searched, km/h. Default 10.
+    pub min_speed_kmh: f64,
+    /// Precision of the limit speeds, km/h. Default 1.
+    pub tolerance_kmh: f64,
+    /// Vehicle model of the runs. Default full.
+    pub model: ModelKind,
+    /// Driver class of the operating-speed run (consistency). Default normal.
+    pub driver_class: DriverClass,
+    /// Shortest approach before the curve, m. Default 100.
+    pub approach_min_m: f64,
+    /// Approach length in seconds of driving at the run's speed, s. Default 3.
+    pub approach_time_s: f64,
+    /// Length driven after the curve, m. Default 50.
+    pub exit_m: f64,
+    /// How far ahead the operating-speed driver sees curves, m. Default 200.
+    pub sight_distance_m: f64,
+}
+
+impl Default for AuditOptions {
+    fn default() -> Self {
+        Self {
+            safety_margin: 0.182,
+            ltr_limit: 0.8,
+            speed_step_kmh: 5.0,
+            max_speed_kmh: 160.0,
+            min_speed_kmh: 10.0,
+            tolerance_kmh: 1.0,
+            model: ModelKind::Full,
+            driver_class: DriverClass::Normal,
+            approach_min_m: 100.0,
+            approach_time_s: 3.0,
+            exit_m: 50.0,
+            sight_distance_m: 200.0,
+        }
+    }
+}
+
+impl AuditOptions {
+    /// Checks every option's range.
+    pub fn validate(&self) -> Result<(), AuditError> {
+        let checks: [(&'static str, f64, bool); 7] = [
+            ("safety_margin", self.safety_margin, (0.0..1.0).contains(&self.safety_margin)),
+            ("ltr_limit", self.ltr_limit, self.ltr_limit > 0.0 && self.ltr_limit <= 1.0),
+            ("speed_step_kmh", self.speed_step_kmh, self.speed_step_kmh >= 0.1),
+            ("max_speed_kmh", self.max_speed_kmh, self.max_speed_kmh > self.min_speed_kmh),
+            ("min_speed_kmh", self.min_speed_kmh, self.min_speed_kmh >= 1.0),
+            ("tolerance_kmh", self.tolerance_kmh, self.tolerance_kmh > 0.0 && self.tolerance_kmh <= 1.0),
+            ("exit_m", self.exit_m, self.exit_m >= 0.0 && self.approach_min_m >= 0.0 && self.approach_time_s >= 0.0),
+        ];
+        for (name, value, ok) in checks {
+            if !ok || !value.is_finite() {
+                return Err(AuditError::InvalidOption { name, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What to audit: every curve of the road × these vehicles × these conditions.
+#[derive(Debug, Clone)]
+pub struct AuditPlan {
+    /// Vehicles, in report order.
+    pub vehicles: Vec<Vehicle>,
+    /// Surface conditions, in report order.
+    pub conditions: Vec<Condition>,
+    /// Options.
+    pub options: AuditOptions,
+}
+
+/// Progress of an audit, in closed-loop runs. `total` may be an upper bound until the end,
+/// where it equals `done`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Progress {
+    /// Runs finished.
+    pub done: u64,
+    /// Runs expected (an upper bound while running).
+    pub total: u64,
+}
+
+/// What can go wrong in an audit.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AuditError {
+    /// The cancel flag was set.
+    #[error("audit cancelled")]
+    Cancelled,
+    /// A condition name that is not one of DESIGN §6's.
+    #[error("unknown surface condition `{0}`: expected measured, dry, wet, slippery or icy")]
+    UnknownCondition(String),
+    /// The plan names no vehicle or no condition.
+    #[error("the audit plan is empty: {0}")]
+    EmptyPlan(&'static str),
+    /// An option outside its range.
+    #[error("audit option `{name}` = {value} is out of range")]
+    InvalidOption {
+        /// Option name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The driver could not be built for a vehicle.
+    #[error("driver for `{vehicle}`: {source}")]
+    Driver {
+        /// Vehicle id.
+        vehicle: String,
+        /// The driver's error.
+        #[source]
+        source: DriverError,
+    },
+    /// A run could not be set up (diverged runs count as loss of control, not as errors).
+    #[error("run of `{vehicle}` on curve {curve_no} at {speed_kmh} km/h: {source}")]
+    Sim {
+        /// Curve number.
+        curve_no: u32,
+        /// Vehicle id.
+        vehicle: String,
+        /// Target speed, km/h.
+        speed_kmh: f64,
+        /// The simulation's error.
+        #[source]
+        source: SimError,
+    },
+}

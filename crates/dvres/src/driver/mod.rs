@@ -1,1 +1,220 @@
-//! Drivers: closed-loop lateral control with preview and longitudinal speed control.
+//! Drivers: closed-loop lateral control with preview and longitudinal speed control
+//! (seed 002 §2.4 closed loop, seed 000 control and driver classes, seed 003 PID).
+//!
+//! A [`PreviewDriver`] is a [`Controller`]: every T = 0.01 s it reads an [`Observation`]
+//! and the road ahead up to its preview distance (no further), and returns a steering-wheel
+//! angle and drive / brake torques. Lateral law: the preview follower
+//! ([`PreviewSteering`]) or seed 000's super-twisting lane keeper ([`SuperTwisting`]),
+//! both through the human [`SteeringActuator`] (reaction delay, neuromuscular lag, rate
+//! limit). Longitudinal law: [`SpeedController`], a PID to a constant target speed or to
+//! the operating-speed profile of a [`DriverClass`].
+
+mod class;
+mod speed;
+mod steering;
+
+pub use class::DriverClass;
+pub use speed::{operating_speed_target_mps, SpeedController, SpeedMode, SpeedPidParams, TorqueRequest};
+pub use steering::{
+    road_wheel_angle_rad, ActuatorParams, DriverVehicle, PreviewParams, PreviewSteering, SteeringActuator,
+    SuperTwisting, SuperTwistingParams,
+};
+
+use serde::{Deserialize, Serialize};
+
+use crate::road::Surface;
+use crate::sim::{Command, Controller, Observation};
+
+/// What can go wrong when building a driver.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DriverError {
+    /// A driver class name that is not `cautious`, `normal` or `aggressive`.
+    #[error("unknown driver class `{0}`: expected cautious, normal or aggressive")]
+    UnknownClass(String),
+    /// A parameter outside its physical range.
+    #[error("driver parameter `{name}` = {value} is out of range: {expected}")]
+    OutOfRange {
+        /// Parameter name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
+    },
+}
+
+/// Which lateral law steers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "law")]
+pub enum LateralLaw {
+    /// Preview lane-centre follower (default).
+    Preview(PreviewParams),
+    /// Seed 000's super-twisting sliding-mode lane keeper.
+    SuperTwisting(SuperTwistingParams),
+}
+
+impl Default for LateralLaw {
+    fn default() -> Self {
+        LateralLaw::Preview(PreviewParams::default())
+    }
+}
+
+/// Every parameter of a driver. Defaults: the normal driver with the preview law.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DriverParams {
+    /// Lateral law and its parameters.
+    pub lateral: LateralLaw,
+    /// The human steering actuator.
+    pub actuator: ActuatorParams,
+    /// Speed PID gains.
+    pub speed_pid: SpeedPidParams,
+}
+
+impl DriverParams {
+    /// Parameters of a driver class: the preview time of the class (the speed choice comes
+    /// with [`SpeedMode::OperatingProfile`]).
+    pub fn for_class(class: DriverClass) -> Self {
+        let preview = PreviewParams { preview_time_s: class.preview_time_s(), ..PreviewParams::default() };
+        Self { lateral: LateralLaw::Preview(preview), ..Self::default() }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Lateral {
+    Preview(PreviewSteering),
+    SuperTwisting(SuperTwisting),
+}
+
+/// The closed-loop driver: lateral law + human actuator + speed PID (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviewDriver {
+    vehicle: DriverVehicle,
+    lateral: Lateral,
+    actuator: SteeringActuator,
+    speed: SpeedController,
+    last_target_speed_mps: f64,
+}
+
+fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Result<(), DriverError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(DriverError::OutOfRange { name, value, expected })
+    }
+}
+
+impl PreviewDriver {
+    /// A driver for `vehicle` with `params`, aiming at speeds per `mode`.
+    pub fn new(vehicle: DriverVehicle, params: DriverParams, mode: SpeedMode) -> Result<Self, DriverError> {
+        check("wheelbase_m", vehicle.wheelbase_m, vehicle.wheelbase_m > 0.0, "> 0 m")?;
+        check("steering_ratio", vehicle.steering_ratio, vehicle.steering_ratio > 0.0, "> 0")?;
+        check("mass_kg", vehicle.mass_kg, vehicle.mass_kg > 0.0, "> 0 kg")?;
+        check("wheel_radius_m", vehicle.wheel_radius_m, vehicle.wheel_radius_m > 0.0, "> 0 m")?;
+        check("max_steer_wheel_rad", vehicle.max_steer_wheel_rad, vehicle.max_steer_wheel_rad > 0.0, "> 0 rad")?;
+        check(
+            "reaction_delay_s",
+            params.actuator.reaction_delay_s,
+            (0.0..=1.0).contains(&params.actuator.reaction_delay_s),
+            "0 … 1 s",
+        )?;
+        check("max_rate_radps", params.actuator.max_rate_radps, params.actuator.max_rate_radps > 0.0, "> 0 rad/s")?;
+        let lateral = match params.lateral {
+            LateralLaw::Preview(p) => {
+                check("preview_time_s", p.preview_time_s, p.preview_time_s > 0.0, "> 0 s")?;
+                check("min_preview_m", p.min_preview_m, p.min_preview_m > 0.0, "> 0 m")?;
+                Lateral::Preview(PreviewSteering::new(p))
+            }
+            LateralLaw::SuperTwisting(p) => {
+                check("lambda_per_s", p.lambda_per_s, p.lambda_per_s > 0.0, "> 0 1/s")?;
+                Lateral::SuperTwisting(SuperTwisting::new(p))
+            }
+        };
+        match mode {
+            SpeedMode::Constant { target_speed_mps } => {
+                check("target_speed_mps", target_speed_mps, target_speed_mps > 0.0, "> 0 m/s")?
+            }
+            SpeedMode::OperatingProfile { desired_speed_mps, sight_distance_m, .. } => {
+                check("desired_speed_mps", desired_speed_mps, desired_speed_mps > 0.0, "> 0 m/s")?;
+                check("sight_distance_m", sight_distance_m, sight_distance_m >= 0.0, "≥ 0 m")?;
+            }
+        }
+        Ok(Self {
+            vehicle,
+            lateral,
+            actuator: SteeringActuator::new(params.actuator),
+            speed: SpeedController::new(params.speed_pid, mode),
+            last_target_speed_mps: 0.0,
+        })
+    }
+
+    /// The target speed of the last command, m/s.
+    pub fn last_target_speed_mps(&self) -> f64 {
+        self.last_target_speed_mps
+    }
+
+    /// What the driver knows of its vehicle.
+    pub fn vehicle(&self) -> &DriverVehicle {
+        &self.vehicle
+    }
+}
+
+impl Controller for PreviewDriver {
+    fn command(&mut self, obs: &Observation, road: &dyn Surface, dt_s: f64) -> Command {
+        let road_wheel_rad = match &mut self.lateral {
+            Lateral::Preview(p) => p.road_wheel_rad(obs, road, &self.vehicle, dt_s),
+            Lateral::SuperTwisting(st) => st.road_wheel_rad(obs, road, &self.vehicle, dt_s),
+        };
+        let wanted = road_wheel_rad * self.vehicle.steering_ratio;
+        let steer = self.actuator.step(wanted, self.vehicle.max_steer_wheel_rad, dt_s);
+        let torque = self.speed.step(road, obs.station_m, obs.speed_mps, &self.vehicle, dt_s);
+        self.last_target_speed_mps = torque.target_speed_mps;
+        Command { steer_wheel_rad: steer, drive_torque_nm: torque.drive_torque_nm, brake_torque_nm: torque.brake_torque_nm }
+    }
+}
+
+impl DriverVehicle {
+    /// What a driver knows of `vehicle`: its steering ratio and stop, mass, wheel radius,
+    /// drag, and a two-axle equivalent of its steady-state steering (seed 004 understeer):
+    /// axles ahead of the CG form the front group, the others the rear; with the groups'
+    /// cornering stiffness C_f, C_r and lever arms a, b, l = a + b and
+    /// K_us = m/l·(b/C_f − a/C_r) rad/(m/s²). Tandem scrub is ignored; the driver's offset
+    /// integral takes up what this misses.
+    pub fn from_vehicle(vehicle: &crate::vehicle::Vehicle) -> Self {
+        let x = vehicle.axle_positions_m();
+        let c = vehicle.axle_cornering_stiffness_npr();
+        let x_cg = vehicle.cg_from_front_axle_m();
+        let (mut cf, mut cr, mut xf, mut xr) = (0.0, 0.0, 0.0, 0.0);
+        for (i, &xi) in x.iter().enumerate() {
+            let ci = c.get(i).copied().unwrap_or(0.0);
+            if xi < x_cg {
+                cf += ci;
+                xf += ci * xi;
+            } else {
+                cr += ci;
+                xr += ci * xi;
+            }
+        }
+        let wheelbase = vehicle.wheelbase_m().max(0.5);
+        let (l, k_us) = if cf > 0.0 && cr > 0.0 {
+            let (xf, xr) = (xf / cf, xr / cr);
+            let (a, b) = (x_cg - xf, xr - x_cg);
+            let l = (a + b).max(0.5);
+            (l, vehicle.mass_kg() / l * (b / cf - a / cr))
+        } else {
+            (wheelbase, 0.0)
+        };
+        let aero = vehicle.params().aero;
+        let mass = vehicle.mass_kg().max(1.0);
+        Self {
+            wheelbase_m: l,
+            steering_ratio: vehicle.steering_ratio(),
+            understeer_gradient_rad_per_mps2: k_us,
+            max_steer_wheel_rad: vehicle.max_steer_wheel_rad(),
+            mass_kg: mass,
+            wheel_radius_m: vehicle.wheel_radius_m(),
+            drag_per_mass_per_m: 0.5 * aero.air_density_kgpm3 * aero.drag_coefficient * aero.frontal_area_m2 / mass,
+            ..Self::default()
+        }
+    }
+}

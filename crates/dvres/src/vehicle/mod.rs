@@ -1,1 +1,44 @@
 //! Vehicles: parameters, the multi-axle full-vehicle model, the single-track model, classes.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`params`] | the JSON schema of `crates/dvres/vehicles/*.json` (serde, documented defaults) |
+//! | [`Vehicle`] | the validated vehicle: static loads, body-frame geometry, tables |
+//! | [`steering`] | multi-axle Ackermann, seed 003 eq. 4–7 |
+//! | [`powertrain`] | engine-map drive envelope and brake table, seed 000 |
+//! | [`body`] | the full-vehicle equations of motion (6-DOF body, wheel heave and spin, tire lags) |
+//! | [`single_track`] | the bicycle model of seed 001 §3 |
+//! | [`classes`] | the built-in classes `sedan`, `suv`, `bus`, `truck`, `heavy_duty` |
+
+pub mod body;
+pub mod classes;
+mod model;
+pub mod params;
+pub mod powertrain;
+pub mod single_track;
+pub mod steering;
+
+pub use model::Vehicle;
+pub use params::{TireSpec, VehicleParams};
+
+/// Errors of the vehicle module: invalid parameters name the JSON field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VehicleError {
+    /// A parameter is out of its valid range.
+    #[error("vehicle parameter {field}: {message}")]
+    Invalid {
+        /// The field, as a JSON path below the vehicle object (`axles[1].spring_npm`).
+        field: String,
+        /// What was expected.
+        message: String,
+    },
+    /// The vehicle JSON could not be read.
+    #[error("vehicle JSON: {0}")]
+    Json(String),
+    /// A `pac2002` tire names no built-in `.tir` file and no text was supplied.
+    #[error("tire file `{0}` is not built in; pass the file's text")]
+    UnknownTire(String),
+    /// The tire model rejected its parameters or `.tir` file.
+    #[error("tire: {0}")]
+    Tire(String),
+}

@@ -1,0 +1,317 @@
+//! Limit speeds by closed-loop runs at constant target speed (DESIGN §6).
+//!
+//! Every criterion is a pass / fail verdict on one run plus a continuous *margin* (negative
+//! when it passes): rollover `ltr_max − ltr_limit`, comfort `demand − f_AASHTO(V)`, side
+//! friction `F_RMS − (1 − δ)·F_RMS(side_slip_kmh)`, side slip `util_max − 0.98`, lane
+//! departure `|offset| + w/2 − lane/2`. The search brackets the limit from a closed-form
+//! estimate (point mass, static rollover threshold), stepping outward with growing steps,
+//! then closes the bracket to ≤ `tolerance_kmh` by a safeguarded secant on the margin
+//! placed ±0.45·tolerance around its root estimate (bisection when the secant stalls).
+//! Runs are cached by speed (0.1 km/h grid) and shared by all criteria of a result, so one
+//! run gives every criterion's verdict.
+
+use std::collections::BTreeMap;
+
+use crate::audit::metrics::RunEvaluation;
+
+/// Speeds are evaluated on this grid, km/h, so runs can be shared between criteria.
+pub const SPEED_GRID_KMH: f64 = 0.1;
+/// Grid points per km/h (1 / [`SPEED_GRID_KMH`]); dividing by it keeps speeds like 75.1 exact in JSON.
+const GRID_PER_KMH: f64 = 10.0;
+
+/// One criterion's verdict on a run: failed, and by how much (margin > 0 fails).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verdict {
+    /// True when the run fails the criterion.
+    pub fails: bool,
+    /// Continuous margin, same sign convention (positive = beyond the limit); used to place
+    /// the next run. Need not be exact, only monotone near the limit.
+    pub margin: f64,
+}
+
+/// Runs of one curve × vehicle × condition, cached by speed.
+pub struct RunCache<'f, E> {
+    run: Box<dyn FnMut(f64) -> Result<RunEvaluation, E> + 'f>,
+    runs: BTreeMap<i64, RunEvaluation>,
+}
+
+fn key(speed_kmh: f64) -> i64 {
+    (speed_kmh * GRID_PER_KMH).round() as i64
+}
+
+fn speed_of(k: i64) -> f64 {
+    k as f64 / GRID_PER_KMH
+}
+
+impl<'f, E> RunCache<'f, E> {
+    /// A cache over `run`: target speed (km/h) → evaluated closed-loop run.
+    pub fn new(run: impl FnMut(f64) -> Result<RunEvaluation, E> + 'f) -> Self {
+        Self { run: Box::new(run), runs: BTreeMap::new() }
+    }
+
+    /// The run at `speed_kmh` (rounded to the grid), simulated on first use.
+    pub fn get(&mut self, speed_kmh: f64) -> Result<&RunEvaluation, E> {
+        let k = key(speed_kmh);
+        if !self.runs.contains_key(&k) {
+            let ev = (self.run)(speed_of(k))?;
+            self.runs.insert(k, ev);
+        }
+        Ok(&self.runs[&k])
+    }
+
+    /// Number of distinct runs simulated so far.
+    pub fn runs(&self) -> u32 {
+        self.runs.len() as u32
+    }
+
+    /// The runs simulated so far, by speed (km/h).
+    pub fn evaluations(&self) -> impl Iterator<Item = (f64, &RunEvaluation)> {
+        self.runs.iter().map(|(k, v)| (speed_of(*k), v))
+    }
+}
+
+/// The result of one limit search, km/h.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LimitSearch {
+    /// Highest speed found to pass, `None` when the lowest speed searched already fails.
+    pub pass_kmh: Option<f64>,
+    /// Lowest speed found to fail, `None` when nothing fails up to the highest speed searched.
+    pub fail_kmh: Option<f64>,
+}
+
+/// Search bounds and precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchBounds {
+    /// Lowest speed tried, km/h.
+    pub min_kmh: f64,
+    /// Highest speed tried, km/h.
+    pub max_kmh: f64,
+    /// Bracket width at which the search stops, km/h (≤ 1 per DESIGN §6).
+    pub tolerance_kmh: f64,
+}
+
+/// Finds where `verdict` turns from pass to fail, starting from `guess_kmh` (module docs).
+/// Assumes the verdict is monotone in speed; the cache's earlier runs tighten the bracket.
+pub fn find_limit<E>(
+    cache: &mut RunCache<'_, E>,
+    verdict: &dyn Fn(f64, &RunEvaluation) -> Verdict,
+    guess_kmh: f64,
+    bounds: SearchBounds,
+) -> Result<LimitSearch, E> {
+    let lo = bounds.min_kmh;
+    let hi = bounds.max_kmh.max(lo);
+    let tol = bounds.tolerance_kmh.max(2.0 * SPEED_GRID_KMH);
+    // (speed, margin) of the tightest known pass and fail.
+    let mut pass: Option<(f64, f64)> = None;
+    let mut fail: Option<(f64, f64)> = None;
+    let mut seen: Vec<(f64, Verdict)> = cache
+        .evaluations()
+        .filter(|(v, _)| *v >= lo - 1e-9 && *v <= hi + 1e-9)
+        .map(|(v, ev)| (v, verdict(v, ev)))
+        .collect();
+    seen.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for &(v, vd) in &seen {
+        if vd.fails {
+            if fail.is_none() {
+                fail = Some((v, vd.margin));
+            }
+        } else if fail.is_none() {
+            pass = Some((v, vd.margin));
+        }
+    }
+    let eval = |cache: &mut RunCache<'_, E>, v: f64| -> Result<Verdict, E> {
+        let v = speed_of(key(v.clamp(lo, hi)));
+        let ev = cache.get(v)?;
+        Ok(verdict(v, ev))
+    };
+    let snap = |v: f64| speed_of(key(v.clamp(lo, hi)));
+
+    // 1. The guess, when it lies inside what is known.
+    let g = snap(guess_kmh);
+    let inside = pass.is_none_or(|p| g > p.0 + tol) && fail.is_none_or(|f| g < f.0 - tol);
+    if inside {
+        let vd = eval(cache, g)?;
+        if vd.fails {
+            fail = Some((g, vd.margin));
+        } else {
+            pass = Some((g, vd.margin));
+        }
+    }
+    // 2. Bracket by stepping outward with growing steps.
+    let mut step = (0.1 * g).max(5.0);
+    while fail.is_none() {
+        let Some((p, _)) = pass else { break };
+        if p >= hi - 1e-9 {
+            return Ok(LimitSearch { pass_kmh: Some(p), fail_kmh: None });
+        }
+        let v = snap((p + step).min(hi));
+        let vd = eval(cache, v)?;
+        if vd.fails {
+            fail = Some((v, vd.margin));
+        } else {
+            pass = Some((v, vd.margin));
+        }
+        step *= 1.6;
+    }
+    while pass.is_none() {
+        let Some((f, _)) = fail else { break };
+        if f <= lo + 1e-9 {
+            return Ok(LimitSearch { pass_kmh: None, fail_kmh: Some(f) });
+        }
+        let v = snap((f - step).max(lo));
+        let vd = eval(cache, v)?;
+        if vd.fails {
+            fail = Some((v, vd.margin));
+        } else {
+            pass = Some((v, vd.margin));
+        }
+        step *= 1.6;
+    }
+    let (Some(mut p), Some(mut f)) = (pass, fail) else {
+        // Neither known (empty range): evaluate the lower bound and report it.
+        let vd = eval(cache, lo)?;
+        return Ok(if vd.fails {
+            LimitSearch { pass_kmh: None, fail_kmh: Some(lo) }
+        } else {
+            LimitSearch { pass_kmh: Some(lo), fail_kmh: None }
+        });
+    };
+    // 3. Close the bracket: secant on the margin, ±0.45·tol around the root estimate.
+    let mut last_failed = true;
+    let mut width_before = f.0 - p.0;
+    let mut stalls = 0;
+    while f.0 - p.0 > tol + 1e-9 {
+        let (pv, pm) = p;
+        let (fv, fm) = f;
+        let mid = 0.5 * (pv + fv);
+        let secant = if pm < 0.0 && fm > 0.0 && pm.is_finite() && fm.is_finite() {
+            pv + (fv - pv) * (-pm) / (fm - pm)
+        } else {
+            mid
+        };
+        let aim = if stalls >= 2 {
+            stalls = 0;
+            mid
+        } else if last_failed {
+            secant - 0.45 * tol
+        } else {
+            secant + 0.45 * tol
+        };
+        let c = snap(aim.clamp(pv + SPEED_GRID_KMH, fv - SPEED_GRID_KMH));
+        if c <= pv || c >= fv {
+            break;
+        }
+        let vd = eval(cache, c)?;
+        if vd.fails {
+            f = (c, vd.margin);
+            last_failed = true;
+        } else {
+            p = (c, vd.margin);
+            last_failed = false;
+        }
+        let width = f.0 - p.0;
+        if width > 0.5 * width_before {
+            stalls += 1;
+        } else {
+            stalls = 0;
+        }
+        width_before = width;
+    }
+    Ok(LimitSearch { pass_kmh: Some(p.0), fail_kmh: Some(f.0) })
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::audit::report::{Outcome, RunMetrics};
+    use crate::sim::Termination;
+    use crate::units::G_MPS2;
+
+    /// A point-mass "run" on a curve of radius `r`, superelevation `e`, friction `mu`,
+    /// with an LTR of `ltr_per_g` per g of net lateral acceleration.
+    pub(crate) fn point_mass_run(speed_kmh: f64, r: f64, e: f64, mu: f64, ltr_per_g: f64) -> RunEvaluation {
+        let v = speed_kmh / 3.6;
+        let demand = v * v / (G_MPS2 * r) - e;
+        let util = demand.abs() / mu;
+        let ltr = (ltr_per_g * demand).abs().min(1.0);
+        let outcome = if ltr >= 1.0 {
+            Outcome::Rollover
+        } else if util >= 1.2 {
+            Outcome::LaneDeparture
+        } else if util >= 0.98 {
+            Outcome::SlightSideSlip
+        } else {
+            Outcome::None
+        };
+        RunEvaluation {
+            metrics: RunMetrics {
+                speed_kmh,
+                f_max_n: 1.1 * 1500.0 * G_MPS2 * demand.min(mu),
+                f_rms_n: 1500.0 * G_MPS2 * demand.min(mu),
+                f_lf_n: 1500.0 * G_MPS2 * demand,
+                f_wheel_max_n: 0.0,
+                f_wheel_max_wheel: "1L".into(),
+                ltr_max: ltr,
+                ltr_rms: ltr,
+                ltr_max_per_axle: vec![ltr, ltr],
+                friction_utilisation_max: util.min(1.0),
+                lateral_accel_max_ms2: G_MPS2 * (demand + e),
+                lateral_deviation_max_m: (util - 1.0).max(0.0) * 5.0,
+                sideslip_max_deg: 1.0,
+                outcome,
+            },
+            friction_demand_mean: demand,
+            rows: 100,
+            termination: Termination::EndReached,
+        }
+    }
+
+    const BOUNDS: SearchBounds = SearchBounds { min_kmh: 10.0, max_kmh: 160.0, tolerance_kmh: 1.0 };
+    /// Runs one limit search may take (issue 4: under 12).
+    const MAX_RUNS_PER_LIMIT: u32 = 12;
+
+    #[test]
+    fn limit_search_brackets_an_ltr_threshold_to_one_kmh_within_twelve_runs() {
+        let (r, e) = (120.0, 0.04);
+        let ltr_per_g = 2.0;
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 5.0, ltr_per_g)));
+        // Analytic: ltr = 2·(v²/gR − e) = 0.8 → v = √(gR(0.4 + e)).
+        let exact = ((0.4 + e) * G_MPS2 * r).sqrt() * 3.6;
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= 0.8, margin: ev.metrics.ltr_max - 0.8 };
+        let s = find_limit(&mut cache, &verdict, 0.7 * exact, BOUNDS).expect("runs");
+        let (p, f) = (s.pass_kmh.expect("a pass"), s.fail_kmh.expect("a fail"));
+        assert!(f - p <= 1.0 + 1e-9, "bracket {p}–{f}");
+        assert!(p <= exact && exact <= f, "{p} ≤ {exact} ≤ {f}");
+        assert!(cache.runs() < MAX_RUNS_PER_LIMIT, "{} runs", cache.runs());
+    }
+
+    #[test]
+    fn limit_search_reports_no_failure_up_to_the_top_speed_as_none() {
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 5000.0, 0.02, 1.0, 1.0)));
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= 0.8, margin: ev.metrics.ltr_max - 0.8 };
+        let s = find_limit(&mut cache, &verdict, 100.0, BOUNDS).expect("runs");
+        assert_eq!(s.fail_kmh, None);
+        assert_eq!(s.pass_kmh, Some(160.0));
+    }
+
+    #[test]
+    fn limit_search_reports_a_failure_at_the_lowest_speed_with_no_pass() {
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 10.0, -0.5, 0.1, 1.0)));
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.friction_utilisation_max >= 0.98, margin: 1.0 };
+        let s = find_limit(&mut cache, &verdict, 50.0, BOUNDS).expect("runs");
+        assert_eq!(s.pass_kmh, None);
+        assert_eq!(s.fail_kmh, Some(10.0));
+    }
+
+    #[test]
+    fn limit_search_reuses_cached_runs_of_earlier_criteria() {
+        let (r, e) = (300.0, 0.05);
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 0.8, 1.5)));
+        let ltr = |lim: f64| move |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= lim, margin: ev.metrics.ltr_max - lim };
+        let first = find_limit(&mut cache, &ltr(0.5), 100.0, BOUNDS).expect("runs");
+        let runs_first = cache.runs();
+        let again = find_limit(&mut cache, &ltr(0.5), 100.0, BOUNDS).expect("runs");
+        assert_eq!(first, again);
+        assert_eq!(cache.runs(), runs_first, "a repeated search must not simulate again");
+    }
+}

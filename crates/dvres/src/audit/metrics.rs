@@ -1,0 +1,222 @@
+//! Metrics of one closed-loop run over a curve window, and its outcome class (DESIGN §6).
+//!
+//! Rows are the telemetry rows (T = 0.01 s, seed 002) whose CG station lies in the window
+//! [start_station_m, end_station_m] of the curve (start of the entry transition to the end
+//! of the exit transition, seed 002 t₁ … t₂).
+//!
+//! - F_max, F_RMS of the total lateral tire force ΣFy (seed 002 eq. 8, 10, 11), signed toward
+//!   the curve's inside before the max so a counter-force does not count as demand.
+//! - F_lf, seed 002 eq. 7: m·(v²|κ|·cos α − g·sin α), α = atan(e) with e the superelevation
+//!   toward the inside at the CG's station, max over the window.
+//! - LTR (seed 003 eq. 17), per axle and whole vehicle, max of |LTR| and RMS.
+//! - Friction demand: the mean over the arc of ΣFy/ΣFz (toward the inside), the tires'
+//!   share of the weight component in the road plane; for a point mass it is
+//!   (v²/(gR) − e)/(1 + e·v²/(gR)) ≈ v²/(gR) − e.
+//!
+//! Outcome (worst applies): `rollover` on [`Termination::Rollover`] or an axle at
+//! |LTR| ≥ [`WHEEL_LIFT_LTR`] for ≥ [`ROLLOVER_HOLD_S`]; `loss_of_control` on a spin (or a run
+//! that stalled or timed out: the driver lost the vehicle); `lane_departure` when
+//! |offset| + width/2 > lane_width/2 anywhere in the window, or off road;
+//! `slight_side_slip` when a tire's utilisation stays ≥ [`SLIP_UTILISATION`] for
+//! ≥ [`SLIP_HOLD_S`], or an axle's lateral force ΣFy/(Σμ·Fz) stays ≥ [`AXLE_SATURATION`]
+//! as long.
+
+use crate::audit::report::{Outcome, RunMetrics};
+use crate::road::{Curve, Direction, Surface};
+use crate::sim::{Telemetry, Termination};
+use crate::units::{G_MPS2, TELEMETRY_PERIOD_S};
+
+/// |LTR| that means a wheel has lifted (seed 000: wheel lift = ±1), with float slack.
+pub const WHEEL_LIFT_LTR: f64 = 0.999;
+/// How long an axle must stay lifted to count as rollover, s.
+pub const ROLLOVER_HOLD_S: f64 = 0.5;
+/// Friction utilisation of a tire at its limit.
+pub const SLIP_UTILISATION: f64 = 0.98;
+/// Lateral utilisation of an axle (ΣFy / Σμ·Fz) at which the axle saturates: with load
+/// transfer and the Magic Formula's load sensitivity an axle peaks below 1.
+pub const AXLE_SATURATION: f64 = 0.95;
+/// How long a tire or axle must stay at its limit to count as side slip, s.
+pub const SLIP_HOLD_S: f64 = 0.1;
+
+/// A run's metrics plus what the audit's criteria need beyond the report fields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunEvaluation {
+    /// The report metrics.
+    pub metrics: RunMetrics,
+    /// Mean friction demand ΣFy/ΣFz over the arc (module docs); over the window when the
+    /// curve has no arc rows.
+    pub friction_demand_mean: f64,
+    /// Rows in the window.
+    pub rows: usize,
+    /// How the run ended.
+    pub termination: Termination,
+}
+
+/// Longest run of consecutive `true` values, in rows.
+fn longest_run(flags: impl Iterator<Item = bool>) -> usize {
+    let (mut best, mut cur) = (0, 0);
+    for f in flags {
+        if f {
+            cur += 1;
+            best = best.max(cur);
+        } else {
+            cur = 0;
+        }
+    }
+    best
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for v in values {
+        s += v * v;
+        n += 1;
+    }
+    if n == 0 {
+        0.0
+    } else {
+        (s / n as f64).sqrt()
+    }
+}
+
+/// Evaluates one run over `curve`'s window. `road` is the surface the run drove (for the
+/// lane width, curvature and superelevation at each row), `vehicle_width_m` the vehicle's
+/// overall width, `speed_kmh` the run's target speed (echoed in the metrics).
+pub fn evaluate_run(
+    telemetry: &Telemetry,
+    road: &dyn Surface,
+    curve: &Curve,
+    vehicle_width_m: f64,
+    speed_kmh: f64,
+) -> RunEvaluation {
+    let tel = telemetry;
+    let inside = match curve.direction {
+        Direction::Left => 1.0,
+        Direction::Right => -1.0,
+    };
+    let rows: Vec<usize> = (0..tel.len())
+        .filter(|&i| tel.station_m[i] >= curve.start_station_m && tel.station_m[i] <= curve.end_station_m)
+        .collect();
+    let period = tel.t_s.windows(2).next().map(|w| w[1] - w[0]).filter(|p| *p > 0.0).unwrap_or(TELEMETRY_PERIOD_S);
+    let hold_rows = |s: f64| ((s / period).round() as usize).max(1);
+
+    let total_fy: Vec<f64> = rows.iter().map(|&i| inside * tel.total_fy_n(i)).collect();
+    let f_max_n = total_fy.iter().copied().fold(0.0, f64::max);
+    let f_rms_n = rms(total_fy.iter().copied());
+
+    let mut f_lf_n: f64 = 0.0;
+    let mut deviation: f64 = 0.0;
+    let mut departed = false;
+    for &i in &rows {
+        let c = road.centerline(tel.station_m[i]);
+        let e_inside = c.cross_slope * inside;
+        let alpha = e_inside.atan();
+        let v = tel.speed_mps[i];
+        let lf = tel.mass_kg * (v * v * c.curvature_per_m.abs() * alpha.cos() - G_MPS2 * alpha.sin());
+        f_lf_n = f_lf_n.max(lf);
+        let off = tel.lateral_offset_m[i].abs();
+        deviation = deviation.max(off);
+        if off + 0.5 * vehicle_width_m > 0.5 * c.lane_width_m {
+            departed = true;
+        }
+    }
+
+    let (mut f_wheel_max_n, mut f_wheel_max_wheel) = (0.0, String::new());
+    let mut util_max: f64 = 0.0;
+    let mut tire_slip = false;
+    for t in &tel.tires {
+        for &i in &rows {
+            let fy = t.fy_n[i].abs();
+            if fy > f_wheel_max_n {
+                f_wheel_max_n = fy;
+                f_wheel_max_wheel = t.label.clone();
+            }
+            util_max = util_max.max(t.util[i]);
+        }
+        if longest_run(rows.iter().map(|&i| t.util[i] >= SLIP_UTILISATION)) >= hold_rows(SLIP_HOLD_S) {
+            tire_slip = true;
+        }
+    }
+    let axles = tel.ltr_axle.len().max(tel.tires.iter().map(|t| t.axle).max().unwrap_or(0));
+    let mut axle_slip = false;
+    for a in 1..=axles {
+        let saturated = rows.iter().map(|&i| {
+            let (mut fy, mut cap) = (0.0, 0.0);
+            for t in tel.tires.iter().filter(|t| t.axle == a) {
+                fy += inside * t.fy_n[i];
+                cap += t.friction[i] * t.fz_n[i].max(0.0);
+            }
+            cap > 0.0 && fy / cap >= AXLE_SATURATION
+        });
+        if longest_run(saturated) >= hold_rows(SLIP_HOLD_S) {
+            axle_slip = true;
+        }
+    }
+
+    let ltr_max = rows.iter().map(|&i| tel.ltr[i].abs()).fold(0.0, f64::max);
+    let ltr_rms = rms(rows.iter().map(|&i| tel.ltr[i]));
+    let ltr_max_per_axle: Vec<f64> =
+        tel.ltr_axle.iter().map(|a| rows.iter().map(|&i| a[i].abs()).fold(0.0, f64::max)).collect();
+    let lifted = tel
+        .ltr_axle
+        .iter()
+        .any(|a| longest_run(rows.iter().map(|&i| a[i].abs() >= WHEEL_LIFT_LTR)) >= hold_rows(ROLLOVER_HOLD_S));
+
+    let ay_max = rows.iter().map(|&i| tel.ay_mps2[i].abs()).fold(0.0, f64::max);
+    let sideslip_max = rows.iter().map(|&i| tel.sideslip_deg[i].abs()).fold(0.0, f64::max);
+
+    // Friction demand over the arc; the whole window when no row lies on the arc.
+    let demand_of = |i: usize| {
+        let fz: f64 = tel.tires.iter().map(|t| t.fz_n[i]).sum();
+        if fz > 0.0 {
+            Some(inside * tel.total_fy_n(i) / fz)
+        } else {
+            None
+        }
+    };
+    let arc_rows: Vec<usize> = rows
+        .iter()
+        .copied()
+        .filter(|&i| tel.station_m[i] >= curve.arc_start_station_m && tel.station_m[i] <= curve.arc_end_station_m)
+        .collect();
+    let demand_rows = if arc_rows.is_empty() { &rows } else { &arc_rows };
+    let demands: Vec<f64> = demand_rows.iter().filter_map(|&i| demand_of(i)).collect();
+    let friction_demand_mean =
+        if demands.is_empty() { 0.0 } else { demands.iter().sum::<f64>() / demands.len() as f64 };
+
+    let mut outcome = Outcome::None;
+    if tire_slip || axle_slip {
+        outcome = Outcome::SlightSideSlip;
+    }
+    if departed || tel.termination == Termination::OffRoad {
+        outcome = Outcome::LaneDeparture;
+    }
+    if matches!(tel.termination, Termination::Spin | Termination::Stalled | Termination::Timeout) {
+        outcome = Outcome::LossOfControl;
+    }
+    if lifted || tel.termination == Termination::Rollover {
+        outcome = Outcome::Rollover;
+    }
+
+    RunEvaluation {
+        metrics: RunMetrics {
+            speed_kmh,
+            f_max_n,
+            f_rms_n,
+            f_lf_n,
+            f_wheel_max_n,
+            f_wheel_max_wheel,
+            ltr_max,
+            ltr_rms,
+            ltr_max_per_axle,
+            friction_utilisation_max: util_max,
+            lateral_accel_max_ms2: ay_max,
+            lateral_deviation_max_m: deviation,
+            sideslip_max_deg: sideslip_max,
+            outcome,
+        },
+        friction_demand_mean,
+        rows: rows.len(),
+        termination: tel.termination,
+    }
+}

@@ -1,0 +1,350 @@
+//! Lateral control: lane-centre following with preview, and seed 000's super-twisting
+//! sliding-mode lane keeper, both behind the same human-like steering actuator.
+//!
+//! # Preview law
+//! A single-point preview of the lane centre at distance L = max(v·T_p, L_min). The driver
+//! predicts where its own path (current course ψ_e + β, current path curvature r/v) will put
+//! it relative to the lane centre at L, using the road's curvature only up to L:
+//!
+//! y_p = e + L·sin(ψ_e + β) + L²/2·κ_v − ∫₀ᴸ (L − u)·κ_road(s + u) du
+//!
+//! and asks for the path curvature that cancels `gain` of that error over the preview,
+//! κ_cmd = κ_road(s + v·t_ff) − gain·2/L²·(y_p + ∫e dt / T_i),
+//! turned into a road-wheel angle by the steady-state single-track relation
+//! δ = κ_cmd·(l + K_us·v²) (seed 001, seed 004 understeer), and into a steering-wheel
+//! angle by the steering ratio. The integral term removes the steady offset that an
+//! unknown understeer gradient would leave.
+//!
+//! # Super-twisting (seed 000)
+//! S = ė + λ·e, u = u_eq − k₁|S|^½ sign S + u₁, u̇₁ = −k₂ sign S, with e the lateral offset,
+//! ė = v·sin(ψ_e + β) and u_eq the curvature feed-forward above; u is the road-wheel angle.
+//!
+//! # Actuator (the human part)
+//! A reaction delay (pure dead time), a first-order neuromuscular lag, a steering-wheel rate
+//! limit and the steering-wheel stop. Defaults follow the driver-model literature: delay
+//! 0.05 s for a path-following task with preview, lag 0.1 s, rate 400 °/s, stop 720° (seed 002 table 1).
+
+use serde::{Deserialize, Serialize};
+
+use crate::road::Surface;
+use crate::sim::Observation;
+
+/// Vehicle facts a driver knows (what a driver "has learned" about the car it drives).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DriverVehicle {
+    /// Wheelbase (front axle to the mean of the rear axles), m. Default 2.62 (seed 002's CR-V).
+    pub wheelbase_m: f64,
+    /// Steering-wheel angle over road-wheel angle. Default 16.3 (seed 001).
+    pub steering_ratio: f64,
+    /// Understeer gradient K_us, rad of road-wheel angle per m/s² of lateral acceleration.
+    /// Default 0.0025 (≈ 0.14 °/(m/s²), a mildly understeering car).
+    pub understeer_gradient_rad_per_mps2: f64,
+    /// Steering-wheel stop, rad. Default 720° (seed 002 table 1).
+    pub max_steer_wheel_rad: f64,
+    /// Mass, kg. Default 1625 (seed 002 table 1).
+    pub mass_kg: f64,
+    /// Rolling radius of the driven wheels, m. Default 0.344 (seed 002 table 1).
+    pub wheel_radius_m: f64,
+    /// ½ρC_dA/m, 1/m: aerodynamic drag deceleration per (m/s)². Default 2.39e-4
+    /// (seed 002 table 1: ρ 1.2, C_d 0.36, A 1.8 m², 1625 kg).
+    pub drag_per_mass_per_m: f64,
+    /// Rolling-resistance coefficient. Default 0.012.
+    pub rolling_resistance: f64,
+    /// Largest acceleration the driver asks of the powertrain, m/s². Default 3.0.
+    pub max_drive_accel_mps2: f64,
+    /// Largest braking deceleration the driver asks, m/s². Default 6.0.
+    pub max_brake_decel_mps2: f64,
+}
+
+impl Default for DriverVehicle {
+    fn default() -> Self {
+        Self {
+            wheelbase_m: 2.62,
+            steering_ratio: 16.3,
+            understeer_gradient_rad_per_mps2: 0.0025,
+            max_steer_wheel_rad: 720f64.to_radians(),
+            mass_kg: 1625.0,
+            wheel_radius_m: 0.344,
+            drag_per_mass_per_m: 0.5 * 1.2 * 0.36 * 1.8 / 1625.0,
+            rolling_resistance: 0.012,
+            max_drive_accel_mps2: 3.0,
+            max_brake_decel_mps2: 6.0,
+        }
+    }
+}
+
+/// Parameters of the preview lane-centre follower.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PreviewParams {
+    /// Preview time T_p, s. Default 1.0 (normal driver; see [`super::DriverClass`]).
+    pub preview_time_s: f64,
+    /// Shortest preview distance, m. Default 6.
+    pub min_preview_m: f64,
+    /// Fraction of the predicted error cancelled over the preview. Default 0.8.
+    pub gain: f64,
+    /// Integral time T_i of the lateral offset, s: the integral acts like the proportional
+    /// term on ∫e dt / T_i. Default 4 s; 0 disables it. It removes the steady offset an
+    /// unknown understeer gradient leaves.
+    pub integral_time_s: f64,
+    /// Lead of the curvature feed-forward, s (covers the actuator lag). Default 0.15.
+    pub feedforward_lead_s: f64,
+    /// Time constant with which the driver re-learns its car's understeer gradient from
+    /// what it feels (applied steering vs. path curvature r/v while cornering), s.
+    /// Default 1.0; 0 keeps the gradient it was given.
+    pub understeer_learning_s: f64,
+}
+
+impl Default for PreviewParams {
+    fn default() -> Self {
+        Self {
+            preview_time_s: 1.0,
+            min_preview_m: 6.0,
+            gain: 0.8,
+            integral_time_s: 4.0,
+            feedforward_lead_s: 0.15,
+            understeer_learning_s: 1.0,
+        }
+    }
+}
+
+/// Parameters of seed 000's super-twisting lane keeper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SuperTwistingParams {
+    /// λ of the sliding surface S = ė + λe, 1/s. Default 1.0.
+    pub lambda_per_s: f64,
+    /// k₁, rad/(m/s)^½ of road-wheel angle. Default 0.008.
+    pub k1: f64,
+    /// k₂, rad/s of road-wheel angle rate. Default 0.0005.
+    pub k2: f64,
+    /// Lead of the curvature feed-forward u_eq, s. Default 0.15.
+    pub feedforward_lead_s: f64,
+}
+
+impl Default for SuperTwistingParams {
+    fn default() -> Self {
+        Self { lambda_per_s: 1.0, k1: 0.008, k2: 0.0005, feedforward_lead_s: 0.15 }
+    }
+}
+
+/// The human steering actuator: delay, neuromuscular lag, rate limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ActuatorParams {
+    /// Reaction delay (dead time), s. Default 0.05.
+    pub reaction_delay_s: f64,
+    /// Neuromuscular first-order lag time constant, s. Default 0.1.
+    pub neuromuscular_lag_s: f64,
+    /// Steering-wheel rate limit, rad/s. Default 400 °/s.
+    pub max_rate_radps: f64,
+}
+
+impl Default for ActuatorParams {
+    fn default() -> Self {
+        Self { reaction_delay_s: 0.05, neuromuscular_lag_s: 0.1, max_rate_radps: 400f64.to_radians() }
+    }
+}
+
+/// Path curvature the preview law asks for given an observation (rad/m → 1/m), with its state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviewSteering {
+    params: PreviewParams,
+    integral_m_s: f64,
+    /// Learned understeer gradient, rad/(m/s²); `None` until the first command.
+    understeer_hat: Option<f64>,
+}
+
+/// Largest understeer gradient the driver will believe, rad/(m/s²).
+const MAX_LEARNED_UNDERSTEER: f64 = 0.05;
+/// Path curvature above which the driver learns its understeer, 1/m (R 2 km).
+const LEARN_MIN_CURVATURE_PER_M: f64 = 5e-4;
+/// Lateral acceleration above which the driver learns its understeer, m/s².
+const LEARN_MIN_AY_MPS2: f64 = 0.5;
+
+/// Largest path-curvature correction of the offset integral, 1/m (R 200 m): enough for the
+/// understeer of a loaded truck, not enough to wind up into a swerve.
+const MAX_INTEGRAL_CURVATURE_PER_M: f64 = 0.005;
+
+/// Samples of the road-curvature preview integral ∫₀ᴸ (L − u)·κ(u) du (Simpson's rule).
+const PREVIEW_SAMPLES: usize = 8;
+
+/// Course error ψ_e + β of the velocity vector relative to the lane centre, rad.
+fn course_error_rad(obs: &Observation) -> f64 {
+    let vx = obs.speed_mps.abs().max(1.0);
+    obs.heading_error_rad + (obs.lateral_velocity_mps / vx).atan()
+}
+
+/// Road-wheel angle for a path curvature by the steady-state single-track relation
+/// δ = κ·(l + K_us·v²) (seed 004 understeer gradient), rad.
+pub fn road_wheel_angle_rad(curvature_per_m: f64, speed_mps: f64, vehicle: &DriverVehicle) -> f64 {
+    curvature_per_m * (vehicle.wheelbase_m + vehicle.understeer_gradient_rad_per_mps2 * speed_mps * speed_mps)
+}
+
+impl PreviewSteering {
+    /// A preview follower with these parameters.
+    pub fn new(params: PreviewParams) -> Self {
+        Self { params, integral_m_s: 0.0, understeer_hat: None }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &PreviewParams {
+        &self.params
+    }
+
+    /// Predicted lateral error at the preview point, m (module docs), and the distance L, m.
+    pub fn predicted_error_m(&self, obs: &Observation, road: &dyn Surface) -> (f64, f64) {
+        let v = obs.speed_mps.abs().max(1.0);
+        let l = (v * self.params.preview_time_s).max(self.params.min_preview_m);
+        let kappa_vehicle = obs.yaw_rate_radps / v;
+        // Simpson on an even number of intervals of ∫₀ᴸ (L − u) κ(s + u) du.
+        let n = PREVIEW_SAMPLES;
+        let h = l / n as f64;
+        let mut road_term = 0.0;
+        for i in 0..=n {
+            let u = i as f64 * h;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            road_term += w * (l - u) * road.centerline(obs.station_m + u).curvature_per_m;
+        }
+        road_term *= h / 3.0;
+        let y_p = obs.lateral_offset_m + l * course_error_rad(obs).sin() + 0.5 * l * l * kappa_vehicle - road_term;
+        (y_p, l)
+    }
+
+    /// Commanded road-wheel angle, rad, before the actuator.
+    pub fn road_wheel_rad(&mut self, obs: &Observation, road: &dyn Surface, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+        let v = obs.speed_mps.abs().max(1.0);
+        let (y_p, l) = self.predicted_error_m(obs, road);
+        let kappa_ff = road.centerline(obs.station_m + v * self.params.feedforward_lead_s).curvature_per_m;
+        let k_p = self.params.gain * 2.0 / (l * l);
+        let integral_m = if self.params.integral_time_s > 0.0 {
+            // Bounded so that the integral corrects at most MAX_INTEGRAL_CURVATURE.
+            self.integral_m_s += obs.lateral_offset_m * dt_s;
+            let i_max = MAX_INTEGRAL_CURVATURE_PER_M * self.params.integral_time_s / k_p.max(1e-12);
+            self.integral_m_s = self.integral_m_s.clamp(-i_max, i_max);
+            self.integral_m_s / self.params.integral_time_s
+        } else {
+            0.0
+        };
+        let kappa_cmd = kappa_ff - k_p * (y_p + integral_m);
+        let k_hat = self.learn_understeer(obs, vehicle, dt_s);
+        let learned = DriverVehicle { understeer_gradient_rad_per_mps2: k_hat, ..*vehicle };
+        road_wheel_angle_rad(kappa_cmd, v, &learned)
+    }
+
+    /// The understeer gradient the driver currently assumes, rad/(m/s²): while cornering it
+    /// relaxes toward δ/κ_v − l over v², the steady-state single-track relation read
+    /// backwards from the applied road-wheel angle δ and the felt path curvature κ_v = r/v.
+    fn learn_understeer(&mut self, obs: &Observation, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+        let k = *self.understeer_hat.get_or_insert(vehicle.understeer_gradient_rad_per_mps2);
+        let tau = self.params.understeer_learning_s;
+        let v = obs.speed_mps.abs().max(1.0);
+        let kappa_v = obs.yaw_rate_radps / v;
+        if tau <= 0.0 || kappa_v.abs() < LEARN_MIN_CURVATURE_PER_M || obs.ay_mps2.abs() < LEARN_MIN_AY_MPS2 {
+            return k;
+        }
+        let delta = obs.steer_wheel_rad / vehicle.steering_ratio;
+        let measured = (delta / kappa_v - vehicle.wheelbase_m) / (v * v);
+        // A plausible band: from neutral-minus (oversteer to half the critical speed) up to
+        // a heavily understeering truck.
+        let lo = -0.5 * vehicle.wheelbase_m / (v * v);
+        let measured = measured.clamp(lo, MAX_LEARNED_UNDERSTEER);
+        let k = k + (measured - k) * (dt_s / (tau + dt_s));
+        self.understeer_hat = Some(k);
+        k
+    }
+}
+
+/// Seed 000's super-twisting sliding-mode lane keeper (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuperTwisting {
+    params: SuperTwistingParams,
+    u1_rad: f64,
+}
+
+impl SuperTwisting {
+    /// A lane keeper with these parameters, its integral state at zero.
+    pub fn new(params: SuperTwistingParams) -> Self {
+        Self { params, u1_rad: 0.0 }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &SuperTwistingParams {
+        &self.params
+    }
+
+    /// Sliding variable S = ė + λe, m/s.
+    pub fn sliding_variable(&self, obs: &Observation) -> f64 {
+        let e_dot = obs.speed_mps.abs() * course_error_rad(obs).sin();
+        e_dot + self.params.lambda_per_s * obs.lateral_offset_m
+    }
+
+    /// Commanded road-wheel angle, rad, before the actuator: u = u_eq − k₁|S|^½ sign S + u₁.
+    pub fn road_wheel_rad(&mut self, obs: &Observation, road: &dyn Surface, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+        let v = obs.speed_mps.abs().max(1.0);
+        let kappa_ff = road.centerline(obs.station_m + v * self.params.feedforward_lead_s).curvature_per_m;
+        let u_eq = road_wheel_angle_rad(kappa_ff, v, vehicle);
+        let s = self.sliding_variable(obs);
+        let sign = if s > 0.0 {
+            1.0
+        } else if s < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let u = u_eq - self.params.k1 * s.abs().sqrt() * sign + self.u1_rad;
+        // u̇₁ = −k₂ sign S; bounded to a road-wheel angle of 0.1 rad so it cannot wind up.
+        self.u1_rad = (self.u1_rad - self.params.k2 * sign * dt_s).clamp(-0.1, 0.1);
+        u
+    }
+}
+
+/// The human actuator between the wanted and the applied steering-wheel angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeringActuator {
+    params: ActuatorParams,
+    delay_line_rad: std::collections::VecDeque<f64>,
+    applied_rad: f64,
+    lagged_rad: f64,
+    initialised: bool,
+}
+
+impl SteeringActuator {
+    /// An actuator at rest.
+    pub fn new(params: ActuatorParams) -> Self {
+        Self { params, delay_line_rad: Default::default(), applied_rad: 0.0, lagged_rad: 0.0, initialised: false }
+    }
+
+    /// Feeds the wanted steering-wheel angle and returns the applied one, rad, after delay,
+    /// lag, rate limit and the `max_rad` stop. The first call starts in equilibrium at the
+    /// wanted angle (the driver has been steering before the run starts).
+    pub fn step(&mut self, wanted_rad: f64, max_rad: f64, dt_s: f64) -> f64 {
+        let wanted_rad = wanted_rad.clamp(-max_rad, max_rad);
+        let n_delay = (self.params.reaction_delay_s / dt_s.max(1e-6)).round() as usize;
+        if !self.initialised {
+            self.initialised = true;
+            self.applied_rad = wanted_rad;
+            self.lagged_rad = wanted_rad;
+            self.delay_line_rad = std::iter::repeat_n(wanted_rad, n_delay).collect();
+        }
+        self.delay_line_rad.push_back(wanted_rad);
+        let delayed = if self.delay_line_rad.len() > n_delay {
+            self.delay_line_rad.pop_front().unwrap_or(wanted_rad)
+        } else {
+            self.delay_line_rad.front().copied().unwrap_or(wanted_rad)
+        };
+        let tau = self.params.neuromuscular_lag_s;
+        self.lagged_rad += if tau > 0.0 { (delayed - self.lagged_rad) * (dt_s / (tau + dt_s)) } else { delayed - self.lagged_rad };
+        let max_step = self.params.max_rate_radps * dt_s;
+        self.applied_rad += (self.lagged_rad - self.applied_rad).clamp(-max_step, max_step);
+        self.applied_rad = self.applied_rad.clamp(-max_rad, max_rad);
+        self.applied_rad
+    }
+}

@@ -1,0 +1,505 @@
+//! The continuous road: run-time tables on a uniform station grid and the [`Surface`]
+//! implementation the vehicle, driver and audit evaluate ~10⁷ times per audit.
+//!
+//! Every channel is interpolated (MQ or linear, [`super::mq`]) onto a grid of spacing
+//! ≤ [`GRID_SPACING_M`]. Heading follows from integrating curvature (trapezoid, exact for the
+//! piecewise-linear curvature of the grid), plan position from integrating the heading
+//! with the chord of each step's arc (`Δx = ds·cos(h + Δh/2)·sinc(Δh/2)`, exact for constant
+//! curvature over a step), elevation from integrating the grade (seed 002 eq. 6's
+//! `[x, y, z, w, e, f_l, f_r]` vector, as tables). At run time a station is an index and a
+//! fraction: positions by cubic Hermite from the node tangents, heading and elevation by
+//! the exact integral of the linear curvature / grade, everything else linear. No trig, no
+//! allocation.
+//!
+//! Beyond its ends the road continues straight along the end tangent, level, with the end
+//! values of every channel, so runs may start before the first station and end after the
+//! last. ([`Surface::centerline`]'s doc says "clamped"; we extend instead, as the road
+//! issue asks: the returned `station_m` is the requested one.)
+
+use geo::{Coord, LineString};
+use nalgebra::Vector3;
+
+use super::curve::Curve;
+use super::error::{RoadError, Warning};
+use super::iri::iri_segments_m_per_km;
+use super::mq::Interpolant;
+use super::profile::TrackProfile;
+use super::segment::{find_curves, SegmentParams};
+use super::spec::{Channel, LaneWidth, ProfileInput, RoadSpec};
+use super::surface::{CenterlinePoint, Surface, SurfacePoint};
+
+/// Largest spacing of the run-time tables, m.
+pub const GRID_SPACING_M: f64 = 0.5;
+/// Length of the IRI report segments, m.
+pub const IRI_SEGMENT_M: f64 = 100.0;
+
+/// IRI of one 100 m stretch of road.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct IriSegment {
+    /// First station of the stretch, m.
+    pub start_station_m: f64,
+    /// Last station of the stretch, m.
+    pub end_station_m: f64,
+    /// IRI of the left track, m/km.
+    pub left_m_per_km: f64,
+    /// IRI of the right track, m/km.
+    pub right_m_per_km: f64,
+}
+
+/// A road as the engine drives it: continuous functions of station, curves found, profile.
+#[derive(Debug, Clone)]
+pub struct Road {
+    name: String,
+    design_speed_kmh: Option<f64>,
+    posted_speed_kmh: Option<f64>,
+    start_m: f64,
+    end_m: f64,
+    ds_m: f64,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    cos_h: Vec<f64>,
+    sin_h: Vec<f64>,
+    heading: Vec<f64>,
+    z: Vec<f64>,
+    kappa: Vec<f64>,
+    cross_slope: Vec<f64>,
+    grade: Vec<f64>,
+    friction_left: Vec<f64>,
+    friction_right: Vec<f64>,
+    lane_width: Vec<f64>,
+    profile: Option<TrackProfile>,
+    roughness_description: String,
+    curves: Vec<Curve>,
+    iri: Vec<IriSegment>,
+}
+
+/// Node frame of the reference line at a station: position, unit tangent, curvature.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    x: f64,
+    y: f64,
+    tx: f64,
+    ty: f64,
+    kappa: f64,
+}
+
+fn grid_channel(
+    ch: &Channel,
+    params: &super::mq::InterpolationParams,
+    start_m: f64,
+    ds_m: f64,
+    n: usize,
+) -> Result<Vec<f64>, RoadError> {
+    let (s, v): (Vec<f64>, Vec<f64>) = ch.iter().map(|p| (p[0], p[1])).unzip();
+    Ok(Interpolant::new(&s, &v, params)?.sample_grid(start_m, ds_m, n))
+}
+
+impl Road {
+    /// Builds a road from a [`RoadSpec`] (validated again here; locations `channel[i][c]`).
+    pub fn from_spec(spec: &RoadSpec) -> Result<(Road, Vec<Warning>), RoadError> {
+        let (spec, warnings) = super::formats::validate_spec(spec)?;
+        Ok((Road::build(&spec, &SegmentParams::default())?, warnings))
+    }
+
+    /// Builds a road from an already validated spec.
+    pub(crate) fn build(spec: &RoadSpec, seg: &SegmentParams) -> Result<Road, RoadError> {
+        let align = &spec.curvature_per_m;
+        let start_m = align[0][0];
+        let end_m = align[align.len() - 1][0];
+        let length = end_m - start_m;
+        let intervals = ((length / GRID_SPACING_M).ceil() as usize).max(1);
+        let n = intervals + 1;
+        let ds_m = length / intervals as f64;
+        let ip = &spec.interpolation;
+        let kappa = grid_channel(align, ip, start_m, ds_m, n)?;
+        let cross_slope = grid_channel(&spec.cross_slope, ip, start_m, ds_m, n)?;
+        let grade = grid_channel(&spec.grade, ip, start_m, ds_m, n)?;
+        let friction_left = grid_channel(&spec.friction_left, ip, start_m, ds_m, n)?;
+        let friction_right = grid_channel(&spec.friction_right, ip, start_m, ds_m, n)?;
+        let lane_width = match &spec.lane_width_m {
+            LaneWidth::Constant(w) => vec![*w; n],
+            LaneWidth::Channel(c) => grid_channel(c, ip, start_m, ds_m, n)?,
+        };
+        let mut heading = vec![0.0; n];
+        let mut x = vec![0.0; n];
+        let mut y = vec![0.0; n];
+        let mut z = vec![0.0; n];
+        for i in 1..n {
+            let dh = 0.5 * ds_m * (kappa[i - 1] + kappa[i]);
+            heading[i] = heading[i - 1] + dh;
+            let half = 0.5 * dh;
+            let sinc = if half.abs() < 1e-8 { 1.0 - half * half / 6.0 } else { half.sin() / half };
+            let mid = heading[i - 1] + half;
+            x[i] = x[i - 1] + ds_m * mid.cos() * sinc;
+            y[i] = y[i - 1] + ds_m * mid.sin() * sinc;
+            z[i] = z[i - 1] + 0.5 * ds_m * (grade[i - 1] + grade[i]);
+        }
+        let cos_h = heading.iter().map(|h| h.cos()).collect();
+        let sin_h = heading.iter().map(|h| h.sin()).collect();
+        let (profile, roughness_description) = match &spec.profile {
+            ProfileInput::Measured(p) => {
+                (Some(TrackProfile::from_measured(p)), format!("measured profile ({})", p.source))
+            }
+            ProfileInput::Iso8608 { class, seed } => (
+                Some(TrackProfile::generated(*class, *seed, start_m, length)),
+                format!("ISO 8608 {}, seed {seed}", class.letter()),
+            ),
+            ProfileInput::Smooth => (None, "smooth".to_string()),
+        };
+        let mut road = Road {
+            name: spec.name.clone(),
+            design_speed_kmh: spec.design_speed_kmh,
+            posted_speed_kmh: spec.posted_speed_kmh,
+            start_m,
+            end_m,
+            ds_m,
+            x,
+            y,
+            cos_h,
+            sin_h,
+            heading,
+            z,
+            kappa,
+            cross_slope,
+            grade,
+            friction_left,
+            friction_right,
+            lane_width,
+            profile,
+            roughness_description,
+            curves: Vec::new(),
+            iri: Vec::new(),
+        };
+        road.iri = road.compute_iri_segments();
+        road.curves = find_curves(&road, seg);
+        Ok(road)
+    }
+
+    fn compute_iri_segments(&self) -> Vec<IriSegment> {
+        let Some(p) = &self.profile else { return Vec::new() };
+        let from = self.start_m.max(p.start_m());
+        let to = self.end_m.min(p.end_m());
+        if to <= from {
+            return Vec::new();
+        }
+        let left = p.track_slice_m(true, from, to);
+        let right = p.track_slice_m(false, from, to);
+        let l = iri_segments_m_per_km(&left, p.spacing_m(), IRI_SEGMENT_M);
+        let r = iri_segments_m_per_km(&right, p.spacing_m(), IRI_SEGMENT_M);
+        l.iter()
+            .zip(&r)
+            .enumerate()
+            .map(|(k, (&left_m_per_km, &right_m_per_km))| {
+                let s0 = from + k as f64 * IRI_SEGMENT_M;
+                IriSegment {
+                    start_station_m: s0,
+                    end_station_m: (s0 + IRI_SEGMENT_M).min(to),
+                    left_m_per_km,
+                    right_m_per_km,
+                }
+            })
+            .collect()
+    }
+
+    /// Road name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Length of the reference line, m.
+    pub fn length_m(&self) -> f64 {
+        self.end_m - self.start_m
+    }
+
+    /// The curves found on the road, numbered 1, 2, … along it.
+    pub fn curves(&self) -> &[Curve] {
+        &self.curves
+    }
+
+    /// Design speed, km/h, if the file gives one.
+    pub fn design_speed_kmh(&self) -> Option<f64> {
+        self.design_speed_kmh
+    }
+
+    /// Posted speed limit, km/h, if the file gives one.
+    pub fn posted_speed_kmh(&self) -> Option<f64> {
+        self.posted_speed_kmh
+    }
+
+    /// Where the unevenness comes from: `"ISO 8608 B, seed 0"`, `"measured profile (APL)"`, `"smooth"`.
+    pub fn roughness_description(&self) -> String {
+        self.roughness_description.clone()
+    }
+
+    /// The wheel-track profile, if any (measured or generated).
+    pub fn profile(&self) -> Option<&TrackProfile> {
+        self.profile.as_ref()
+    }
+
+    /// IRI per 100 m stretch (empty for a smooth road).
+    pub fn iri_segments(&self) -> &[IriSegment] {
+        &self.iri
+    }
+
+    /// Spacing of the run-time tables, m (≤ [`GRID_SPACING_M`]).
+    pub fn grid_spacing_m(&self) -> f64 {
+        self.ds_m
+    }
+
+    /// Stations of the run-time grid, m.
+    pub fn grid_stations_m(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.kappa.len()).map(move |i| self.start_m + i as f64 * self.ds_m)
+    }
+
+    /// Curvature on the grid, 1/m (the interpolated alignment, before curve smoothing).
+    pub fn grid_curvature_per_m(&self) -> &[f64] {
+        &self.kappa
+    }
+
+    /// Heading on the grid, rad.
+    pub(crate) fn grid_heading_rad(&self) -> &[f64] {
+        &self.heading
+    }
+
+    /// Cross slope on the grid.
+    pub(crate) fn grid_cross_slope(&self) -> &[f64] {
+        &self.cross_slope
+    }
+
+    /// Grade on the grid.
+    pub(crate) fn grid_grade(&self) -> &[f64] {
+        &self.grade
+    }
+
+    /// Friction on the grid (left, right).
+    pub(crate) fn grid_friction(&self) -> (&[f64], &[f64]) {
+        (&self.friction_left, &self.friction_right)
+    }
+
+    /// Plan geometry of the reference line as a `geo::LineString` (world x, y, m), one vertex
+    /// every `step_m` (at least the grid spacing) plus the end point.
+    pub fn line_string(&self, step_m: f64) -> LineString<f64> {
+        let every = ((step_m / self.ds_m).round() as usize).max(1);
+        let n = self.x.len();
+        let mut coords: Vec<Coord<f64>> =
+            (0..n).step_by(every).map(|i| Coord { x: self.x[i], y: self.y[i] }).collect();
+        if (n - 1) % every != 0 {
+            coords.push(Coord { x: self.x[n - 1], y: self.y[n - 1] });
+        }
+        LineString::new(coords)
+    }
+
+    /// Grid index and fraction for an in-range station.
+    #[inline]
+    fn locate(&self, s_m: f64) -> (usize, f64) {
+        let u = (s_m - self.start_m) / self.ds_m;
+        let last = self.kappa.len() - 2;
+        let i = (u.max(0.0) as usize).min(last);
+        (i, u - i as f64)
+    }
+
+    #[inline]
+    fn frame(&self, s_m: f64) -> Frame {
+        let n = self.x.len();
+        if s_m <= self.start_m || s_m >= self.end_m {
+            let i = if s_m <= self.start_m { 0 } else { n - 1 };
+            let ds = s_m - (self.start_m + i as f64 * self.ds_m);
+            return Frame {
+                x: self.x[i] + ds * self.cos_h[i],
+                y: self.y[i] + ds * self.sin_h[i],
+                tx: self.cos_h[i],
+                ty: self.sin_h[i],
+                kappa: 0.0,
+            };
+        }
+        let (i, t) = self.locate(s_m);
+        let h = self.ds_m;
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        let x = h00 * self.x[i] + h10 * h * self.cos_h[i] + h01 * self.x[i + 1] + h11 * h * self.cos_h[i + 1];
+        let y = h00 * self.y[i] + h10 * h * self.sin_h[i] + h01 * self.y[i + 1] + h11 * h * self.sin_h[i + 1];
+        let tx = self.cos_h[i] + t * (self.cos_h[i + 1] - self.cos_h[i]);
+        let ty = self.sin_h[i] + t * (self.sin_h[i + 1] - self.sin_h[i]);
+        let inv = 1.0 / (tx * tx + ty * ty).sqrt();
+        let kappa = self.kappa[i] + t * (self.kappa[i + 1] - self.kappa[i]);
+        Frame { x, y, tx: tx * inv, ty: ty * inv, kappa }
+    }
+
+    /// Newton projection of (x, y) on the reference line from `s0`: `(s, d, converged)`.
+    #[inline]
+    fn newton(&self, x: f64, y: f64, s0: f64) -> (f64, f64, bool) {
+        const MAX_ITER: usize = 8;
+        const TOL_M: f64 = 1e-7;
+        let mut s = s0;
+        let mut d = 0.0;
+        for _ in 0..MAX_ITER {
+            let f = self.frame(s);
+            let dx = x - f.x;
+            let dy = y - f.y;
+            let along = dx * f.tx + dy * f.ty;
+            d = -dx * f.ty + dy * f.tx;
+            let denom = 1.0 - f.kappa * d;
+            if denom < 0.2 {
+                return (s, d, false);
+            }
+            let step = along / denom;
+            s += step;
+            if step.abs() < TOL_M {
+                return (s, d, true);
+            }
+        }
+        (s, d, false)
+    }
+
+    fn dist2(&self, x: f64, y: f64, s: f64) -> f64 {
+        let f = self.frame(s);
+        (x - f.x).powi(2) + (y - f.y).powi(2)
+    }
+
+    /// Best station by a coarse scan of `[from, to]` at `step_m`.
+    fn scan(&self, x: f64, y: f64, from: f64, to: f64, step_m: f64) -> (f64, f64) {
+        let mut best = (from, f64::INFINITY);
+        let mut s = from;
+        while s <= to {
+            let d2 = self.dist2(x, y, s);
+            if d2 < best.1 {
+                best = (s, d2);
+            }
+            s += step_m;
+        }
+        best
+    }
+
+    /// Projects a world point on the reference line: `(station, lateral offset + left)`.
+    /// Newton from the hint; if it fails (sharp curve, point beyond the centre of curvature,
+    /// a hint far away), a local scan of ±100 m, then a scan of the whole road.
+    pub fn project(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> (f64, f64) {
+        const MAX_GOOD_OFFSET_M: f64 = 50.0;
+        let hint = if station_hint_m.is_finite() { station_hint_m } else { self.start_m };
+        let (s, d, ok) = self.newton(x_m, y_m, hint);
+        if ok && d.abs() < MAX_GOOD_OFFSET_M && (s - hint).abs() < 200.0 {
+            return (s, d);
+        }
+        let lo = self.start_m - 200.0;
+        let hi = self.end_m + 200.0;
+        let (mut s_best, mut d2) = self.scan(x_m, y_m, (hint - 100.0).max(lo), (hint + 100.0).min(hi), 1.0);
+        if d2 > 100.0f64.powi(2) {
+            (s_best, d2) = self.scan(x_m, y_m, lo, hi, 5.0);
+            let (s_fine, d2_fine) = self.scan(x_m, y_m, s_best - 5.0, s_best + 5.0, 0.25);
+            if d2_fine < d2 {
+                s_best = s_fine;
+            }
+        }
+        let (s, d, ok) = self.newton(x_m, y_m, s_best);
+        if ok && (s - s_best).abs() < 5.0 {
+            (s, d)
+        } else {
+            let f = self.frame(s_best);
+            (s_best, -(x_m - f.x) * f.ty + (y_m - f.y) * f.tx)
+        }
+    }
+
+    #[inline]
+    fn lerp(v: &[f64], i: usize, t: f64) -> f64 {
+        v[i] + t * (v[i + 1] - v[i])
+    }
+}
+
+impl Surface for Road {
+    fn start_station_m(&self) -> f64 {
+        self.start_m
+    }
+
+    fn end_station_m(&self) -> f64 {
+        self.end_m
+    }
+
+    fn centerline(&self, station_m: f64) -> CenterlinePoint {
+        let n = self.x.len();
+        if !(station_m > self.start_m && station_m < self.end_m) {
+            let i = if station_m >= self.end_m { n - 1 } else { 0 };
+            let s_node = self.start_m + i as f64 * self.ds_m;
+            let ds = if station_m.is_finite() { station_m - s_node } else { 0.0 };
+            return CenterlinePoint {
+                station_m: s_node + ds,
+                x_m: self.x[i] + ds * self.cos_h[i],
+                y_m: self.y[i] + ds * self.sin_h[i],
+                z_m: self.z[i],
+                heading_rad: self.heading[i],
+                curvature_per_m: 0.0,
+                cross_slope: self.cross_slope[i],
+                grade: 0.0,
+                lane_width_m: self.lane_width[i],
+                friction_left: self.friction_left[i],
+                friction_right: self.friction_right[i],
+            };
+        }
+        let f = self.frame(station_m);
+        let (i, t) = self.locate(station_m);
+        let u = t * self.ds_m;
+        let dk = self.kappa[i + 1] - self.kappa[i];
+        let dg = self.grade[i + 1] - self.grade[i];
+        CenterlinePoint {
+            station_m,
+            x_m: f.x,
+            y_m: f.y,
+            z_m: self.z[i] + u * (self.grade[i] + 0.5 * t * dg),
+            heading_rad: self.heading[i] + u * (self.kappa[i] + 0.5 * t * dk),
+            curvature_per_m: f.kappa,
+            cross_slope: Self::lerp(&self.cross_slope, i, t),
+            grade: Self::lerp(&self.grade, i, t),
+            lane_width_m: Self::lerp(&self.lane_width, i, t),
+            friction_left: Self::lerp(&self.friction_left, i, t),
+            friction_right: Self::lerp(&self.friction_right, i, t),
+        }
+    }
+
+    fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
+        let (s, d) = self.project(x_m, y_m, station_hint_m);
+        let n = self.x.len();
+        let (z, cs, g, c, sn, fl, fr) = if s > self.start_m && s < self.end_m {
+            let (i, t) = self.locate(s);
+            let u = t * self.ds_m;
+            let dg = self.grade[i + 1] - self.grade[i];
+            let c = Self::lerp(&self.cos_h, i, t);
+            let sn = Self::lerp(&self.sin_h, i, t);
+            let inv = 1.0 / (c * c + sn * sn).sqrt();
+            (
+                self.z[i] + u * (self.grade[i] + 0.5 * t * dg),
+                Self::lerp(&self.cross_slope, i, t),
+                Self::lerp(&self.grade, i, t),
+                c * inv,
+                sn * inv,
+                Self::lerp(&self.friction_left, i, t),
+                Self::lerp(&self.friction_right, i, t),
+            )
+        } else {
+            let i = if s >= self.end_m { n - 1 } else { 0 };
+            (
+                self.z[i],
+                self.cross_slope[i],
+                0.0,
+                self.cos_h[i],
+                self.sin_h[i],
+                self.friction_left[i],
+                self.friction_right[i],
+            )
+        };
+        let left = d >= 0.0;
+        let bump = self.profile.as_ref().map_or(0.0, |p| p.height_m(s, left));
+        // Surface z(s, d) = z(s) − cs·d: gradient (grade, −cs) in the (tangent, left) frame,
+        // so the upward normal is −grade·T + cs·L + up, rotated by the heading.
+        let normal = Vector3::new(-g * c - cs * sn, -g * sn + cs * c, 1.0).normalize();
+        SurfacePoint {
+            station_m: s,
+            lateral_offset_m: d,
+            height_m: z - cs * d + bump,
+            normal_world: normal,
+            friction: if left { fl } else { fr },
+        }
+    }
+}

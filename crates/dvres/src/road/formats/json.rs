@@ -1,0 +1,310 @@
+//! Native road JSON (DESIGN §4). Walks a `serde_json::Value` by hand so every error can name
+//! its JSON path (`$.radius_m[3][0]`) and what was expected there.
+
+use serde_json::{Map, Value};
+
+use super::{AlignmentKind, Loc, RawChannel, RawLaneWidth, RawRoad, RawSample};
+use crate::road::error::{RoadError, Warning};
+use crate::road::mq::{InterpolationMethod, InterpolationParams};
+use crate::road::roughness::RoughnessClass;
+use crate::road::spec::{MeasuredProfile, ProfileInput, RoadSpec};
+
+const KNOWN_KEYS: &[&str] = &[
+    "name",
+    "design_speed_kmh",
+    "posted_speed_kmh",
+    "lane_width_m",
+    "radius_m",
+    "curvature_per_m",
+    "cross_slope",
+    "grade",
+    "friction_left",
+    "friction_right",
+    "roughness",
+    "profile",
+    "interpolation",
+];
+
+fn found(v: &Value) -> String {
+    match v {
+        Value::Null => "null".into(),
+        Value::Bool(b) => format!("{b}"),
+        Value::Number(n) => format!("{n}"),
+        Value::String(s) => format!("the string {s:?}"),
+        Value::Array(a) => format!("an array of {} element(s)", a.len()),
+        Value::Object(_) => "an object".into(),
+    }
+}
+
+fn number(v: &Value, path: &str, expected: &str) -> Result<f64, RoadError> {
+    v.as_f64().ok_or_else(|| RoadError::invalid(path, expected, found(v)))
+}
+
+fn optional_speed(obj: &Map<String, Value>, key: &str) -> Result<Option<f64>, RoadError> {
+    match obj.get(key) {
+        None | Some(Value::Null) => Ok(None),
+        Some(v) => {
+            let path = format!("$.{key}");
+            let x = number(v, &path, "a positive speed in km/h or null")?;
+            if !(x.is_finite() && x > 0.0) {
+                return Err(RoadError::invalid(path, "a positive speed in km/h or null", found(v)));
+            }
+            Ok(Some(x))
+        }
+    }
+}
+
+fn channel(key: &str, v: &Value, allow_null: bool) -> Result<RawChannel, RoadError> {
+    let path = format!("$.{key}");
+    let arr = v.as_array().ok_or_else(|| {
+        RoadError::invalid(&path, "an array of [station_m, value] pairs", found(v))
+    })?;
+    let mut samples = Vec::with_capacity(arr.len());
+    for (i, item) in arr.iter().enumerate() {
+        let pair = match item.as_array() {
+            Some(p) if p.len() == 2 => p,
+            _ => {
+                return Err(RoadError::invalid(
+                    format!("{path}[{i}]"),
+                    "a [station_m, value] pair",
+                    found(item),
+                ))
+            }
+        };
+        let station_m = number(&pair[0], &format!("{path}[{i}][0]"), "a station in metres")?;
+        let value = match &pair[1] {
+            Value::Null if allow_null => None,
+            other => Some(number(
+                other,
+                &format!("{path}[{i}][1]"),
+                if allow_null { "a number or null" } else { "a number" },
+            )?),
+        };
+        samples.push(RawSample { station_m, value, loc: Loc::Json { index: i } });
+    }
+    Ok(RawChannel { key: key.to_string(), loc: path, samples })
+}
+
+fn roughness(v: &Value) -> Result<ProfileInput, RoadError> {
+    match v {
+        Value::Null => Ok(ProfileInput::Smooth),
+        Value::Object(o) => {
+            let class = match o.get("iso8608_class") {
+                None => RoughnessClass::B,
+                Some(c) => c.as_str().and_then(RoughnessClass::from_letter).ok_or_else(|| {
+                    RoadError::invalid(
+                        "$.roughness.iso8608_class",
+                        "an ISO 8608 class letter \"A\" … \"H\"",
+                        found(c),
+                    )
+                })?,
+            };
+            let seed = match o.get("seed") {
+                None | Some(Value::Null) => 0,
+                Some(s) => s.as_u64().ok_or_else(|| {
+                    RoadError::invalid("$.roughness.seed", "a non-negative integer seed", found(s))
+                })?,
+            };
+            Ok(ProfileInput::Iso8608 { class, seed })
+        }
+        other => Err(RoadError::invalid(
+            "$.roughness",
+            "an object {\"iso8608_class\": \"B\", \"seed\": 0} or null",
+            found(other),
+        )),
+    }
+}
+
+fn mm_array(o: &Map<String, Value>, key: &str) -> Result<Vec<f64>, RoadError> {
+    let path = format!("$.profile.{key}");
+    let v = o
+        .get(key)
+        .ok_or_else(|| RoadError::invalid(&path, "an array of elevations in mm", "nothing"))?;
+    let arr = v
+        .as_array()
+        .ok_or_else(|| RoadError::invalid(&path, "an array of elevations in mm", found(v)))?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| number(x, &format!("{path}[{i}]"), "an elevation in mm"))
+        .collect()
+}
+
+fn profile(v: &Value) -> Result<MeasuredProfile, RoadError> {
+    let o = v.as_object().ok_or_else(|| {
+        RoadError::invalid(
+            "$.profile",
+            "an object {start_station_m, spacing_m, left_mm, right_mm, source}",
+            found(v),
+        )
+    })?;
+    let start_station_m = match o.get("start_station_m") {
+        None => 0.0,
+        Some(x) => number(x, "$.profile.start_station_m", "a station in metres")?,
+    };
+    let spacing_m = match o.get("spacing_m") {
+        None => {
+            return Err(RoadError::invalid(
+                "$.profile.spacing_m",
+                "a positive sample spacing in metres",
+                "nothing",
+            ))
+        }
+        Some(x) => number(x, "$.profile.spacing_m", "a positive sample spacing in metres")?,
+    };
+    let source = match o.get("source") {
+        None | Some(Value::Null) => "measured".to_string(),
+        Some(Value::String(s)) => s.clone(),
+        Some(other) => {
+            return Err(RoadError::invalid("$.profile.source", "a string such as \"APL\"", found(other)))
+        }
+    };
+    let p = MeasuredProfile {
+        start_station_m,
+        spacing_m,
+        left_mm: mm_array(o, "left_mm")?,
+        right_mm: mm_array(o, "right_mm")?,
+        source,
+    };
+    super::check_profile_arrays(&p, "$.profile")?;
+    Ok(p)
+}
+
+fn interpolation(v: &Value) -> Result<InterpolationParams, RoadError> {
+    let o = match v {
+        Value::Null => return Ok(InterpolationParams::default()),
+        Value::Object(o) => o,
+        other => {
+            return Err(RoadError::invalid(
+                "$.interpolation",
+                "an object {\"method\": \"mq\"|\"linear\", \"shape_parameter_m\": null|number}",
+                found(other),
+            ))
+        }
+    };
+    let method = match o.get("method") {
+        None | Some(Value::Null) => InterpolationMethod::Mq,
+        Some(Value::String(s)) if s.eq_ignore_ascii_case("mq") => InterpolationMethod::Mq,
+        Some(Value::String(s)) if s.eq_ignore_ascii_case("linear") => InterpolationMethod::Linear,
+        Some(other) => {
+            return Err(RoadError::invalid(
+                "$.interpolation.method",
+                "\"mq\" or \"linear\"",
+                found(other),
+            ))
+        }
+    };
+    let shape_parameter_m = match o.get("shape_parameter_m") {
+        None | Some(Value::Null) => None,
+        Some(x) => {
+            let r = number(x, "$.interpolation.shape_parameter_m", "a positive length in metres or null")?;
+            if !(r.is_finite() && r > 0.0) {
+                return Err(RoadError::invalid(
+                    "$.interpolation.shape_parameter_m",
+                    "a positive length in metres or null",
+                    found(x),
+                ));
+            }
+            Some(r)
+        }
+    };
+    Ok(InterpolationParams { method, shape_parameter_m })
+}
+
+/// Parses native road JSON into a validated [`RoadSpec`] and its warnings.
+pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(RoadError::Empty {
+            expected: "a JSON object with name, radius_m (or curvature_per_m), cross_slope, grade, friction_left and friction_right".into(),
+        });
+    }
+    let root: Value = serde_json::from_slice(bytes).map_err(|e| RoadError::Syntax {
+        location: format!("line {}, column {}", e.line(), e.column()),
+        message: format!("malformed JSON: {e}"),
+    })?;
+    let obj = root
+        .as_object()
+        .ok_or_else(|| RoadError::invalid("$", "a JSON object", found(&root)))?;
+    let mut warnings = Vec::new();
+    for key in obj.keys() {
+        if !KNOWN_KEYS.contains(&key.as_str()) {
+            warnings.push(Warning::new(format!("$.{key}"), "unknown field, ignored"));
+        }
+    }
+    let name = match obj.get("name") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(s)) => Some(s.clone()),
+        Some(other) => return Err(RoadError::invalid("$.name", "a string", found(other))),
+    };
+    let alignment = match (obj.get("radius_m"), obj.get("curvature_per_m")) {
+        (Some(r), None) => (AlignmentKind::Radius, channel("radius_m", r, true)?),
+        (None, Some(k)) => (AlignmentKind::Curvature, channel("curvature_per_m", k, true)?),
+        (Some(_), Some(_)) => {
+            return Err(RoadError::invalid(
+                "$",
+                "exactly one of radius_m or curvature_per_m",
+                "both",
+            ))
+        }
+        (None, None) => {
+            return Err(RoadError::invalid(
+                "$",
+                "exactly one of radius_m (signed, null = tangent) or curvature_per_m",
+                "neither",
+            ))
+        }
+    };
+    let opt_channel = |key: &str| -> Result<Option<RawChannel>, RoadError> {
+        match obj.get(key) {
+            None | Some(Value::Null) => Ok(None),
+            Some(v) => channel(key, v, false).map(Some),
+        }
+    };
+    let lane_width = match obj.get("lane_width_m") {
+        None | Some(Value::Null) => RawLaneWidth::Missing,
+        Some(v @ Value::Number(_)) => RawLaneWidth::Constant {
+            value: number(v, "$.lane_width_m", "a lane width in metres")?,
+            loc: "$.lane_width_m".into(),
+        },
+        Some(v @ Value::Array(_)) => RawLaneWidth::Channel(channel("lane_width_m", v, false)?),
+        Some(other) => {
+            return Err(RoadError::invalid(
+                "$.lane_width_m",
+                "a lane width in metres or an array of [station_m, width_m] pairs",
+                found(other),
+            ))
+        }
+    };
+    let profile_input = match (obj.get("profile"), obj.get("roughness")) {
+        (Some(p), r) if !p.is_null() => {
+            if matches!(r, Some(x) if !x.is_null()) {
+                warnings.push(Warning::new(
+                    "$.roughness",
+                    "ignored: the measured profile replaces generated roughness",
+                ));
+            }
+            ProfileInput::Measured(profile(p)?)
+        }
+        (_, Some(r)) => roughness(r)?,
+        (_, None) => ProfileInput::default(),
+    };
+    let raw = RawRoad {
+        name,
+        design_speed_kmh: optional_speed(obj, "design_speed_kmh")?,
+        posted_speed_kmh: optional_speed(obj, "posted_speed_kmh")?,
+        lane_width,
+        alignment,
+        cross_slope: opt_channel("cross_slope")?,
+        grade: opt_channel("grade")?,
+        friction_left: opt_channel("friction_left")?,
+        friction_right: opt_channel("friction_right")?,
+        profile: profile_input,
+        interpolation: match obj.get("interpolation") {
+            None => InterpolationParams::default(),
+            Some(v) => interpolation(v)?,
+        },
+        root_loc: "$".into(),
+        field_word: "key",
+        warnings,
+    };
+    super::validate(raw)
+}

@@ -1,0 +1,330 @@
+//! Multiquadric (MQ) interpolation of scattered road channels (seed 002 eq. 1, 3, 5).
+//!
+//! Each channel (curvature, cross slope, grade, friction, lane width) is a list of samples
+//! `(s_j, y_j)` at stations of its own. Seed 002 eq. 1 / 3 writes the interpolant as
+//! `F(s) = Σ_j a_j·√((s − s_j)² + R²)`; we add a linear polynomial `b₀ + b₁·s` with the usual
+//! side conditions `Σ a_j = 0`, `Σ a_j·s_j = 0` (augmented MQ). Without it a pure MQ sum does
+//! not even reproduce a constant between two samples (a 0.7 friction channel sampled at both
+//! ends would sag to 0.65 in the middle); with it constants and linear ramps (clothoid
+//! curvature!) are reproduced exactly, and `R → 0` tends to piecewise-linear interpolation.
+//!
+//! **Windowing.** A 100 km road sampled every 5 m has 20 000 samples: one dense MQ system
+//! would be hopeless (O(n³), condition number exploding with n). We solve windows of
+//! [`WINDOW_SAMPLES`] consecutive samples that overlap by at least [`OVERLAP_SAMPLES`], and
+//! blend neighbouring windows inside the middle half of their overlap with a C² quintic
+//! smoothstep. Both windows interpolate every sample in the overlap, so the blend does too.
+//!
+//! **Shape parameter (eq. 5).** The printed eq. 5,
+//! `R² = (2/3)·Σ_i Σ_j √((x_i − x_j) + (y_i − y_j)) / (n+1)²`, is garbled (a square root of a
+//! signed difference). We read the radicand as the squared 1-D distance, so the double sum is
+//! the sum of all pairwise station distances of the window in metres, and take the result as
+//! R² in m². For a uniform window of n samples at spacing h this gives
+//! `R² = (2/9)·h·n(n²−1)/(n+1)² ≈ 2hn/9`, i.e. R ≈ h for the 24-sample windows and 5 m spacing
+//! of a typical survey. Because the formula is not dimensionally consistent, we then bound
+//! R to `[h̄/2, h̄]` (h̄ the window's mean spacing): the range where MQ on a station line is
+//! both accurate (Hardy's c ≈ spacing rule) and well conditioned. A user value
+//! (`shape_parameter_m`) overrides the estimate and is used unbounded.
+//!
+//! **Steps.** A tangent running straight into an arc (no spiral) is a step in curvature; any
+//! smooth interpolant overshoots it (Gibbs), and an overshoot in curvature is a radius
+//! smaller than surveyed — a wrong number on the safe side of nothing. So in every interval
+//! where the data are locally monotone (the four samples `y_{j−1}, y_j, y_{j+1}, y_{j+2}`
+//! non-decreasing or non-increasing, flats included) the interpolant is clamped to
+//! `[min(y_j, y_{j+1}), max(y_j, y_{j+1})]`; so is every interval between two equal samples
+//! (a plateau: the arc of a curve, a constant superelevation — survey files mark constants
+//! by repeating the value). Bound: **zero overshoot on monotone data and on plateaus**
+//! (tested to 1e-12); only around genuine local extrema of the data may F leave the range of
+//! its neighbouring samples, as the true function does.
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::error::RoadError;
+
+/// Samples per MQ window. 24 keeps each dense solve tiny (26×26) and well conditioned.
+pub const WINDOW_SAMPLES: usize = 24;
+/// Minimum number of samples shared by consecutive windows.
+pub const OVERLAP_SAMPLES: usize = 8;
+
+/// How scattered samples become continuous functions (DESIGN §4 `interpolation.method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InterpolationMethod {
+    /// Windowed, augmented multiquadric interpolation (seed 002 eq. 1–5). Default.
+    #[default]
+    Mq,
+    /// Piecewise-linear interpolation between samples.
+    Linear,
+}
+
+/// `interpolation` of the road file (DESIGN §4).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct InterpolationParams {
+    /// Method; default [`InterpolationMethod::Mq`].
+    pub method: InterpolationMethod,
+    /// MQ shape parameter R of seed 002 eq. 1, m; `None` (default) = the eq. 5 estimate per window.
+    pub shape_parameter_m: Option<f64>,
+}
+
+/// The eq. 5 shape parameter of one window of stations, m, before bounding (see module docs).
+pub fn eq5_shape_parameter_m(stations_m: &[f64]) -> f64 {
+    let n = stations_m.len();
+    if n < 2 {
+        return 0.0;
+    }
+    // Σ_i Σ_j |x_i − x_j| over sorted stations in O(n): each x_k appears with sign
+    // +1 k times and −1 (n−1−k) times in the upper triangle; the full double sum is twice that.
+    let mut upper = 0.0;
+    for (k, &x) in stations_m.iter().enumerate() {
+        upper += x * (2.0 * k as f64 - (n as f64 - 1.0));
+    }
+    let r2 = (2.0 / 3.0) * 2.0 * upper / ((n as f64 + 1.0) * (n as f64 + 1.0));
+    r2.max(0.0).sqrt()
+}
+
+/// One solved MQ window: `F(s) = Σ a_j √((s − s_j)² + R²) + b₀ + b₁ (s − s_c)`.
+#[derive(Debug, Clone)]
+struct MqWindow {
+    first: usize,
+    last: usize,
+    center_m: f64,
+    shape2_m2: f64,
+    coeffs: Vec<f64>,
+    b0: f64,
+    b1: f64,
+}
+
+impl MqWindow {
+    fn solve(
+        stations: &[f64],
+        values: &[f64],
+        first: usize,
+        last: usize,
+        shape_override_m: Option<f64>,
+    ) -> Result<Self, RoadError> {
+        let xs = &stations[first..=last];
+        let ys = &values[first..=last];
+        let n = xs.len();
+        let center_m = 0.5 * (xs[0] + xs[n - 1]);
+        let mean_spacing = (xs[n - 1] - xs[0]) / (n as f64 - 1.0);
+        let shape_m = match shape_override_m {
+            Some(r) => r,
+            None => eq5_shape_parameter_m(xs).clamp(0.5 * mean_spacing, mean_spacing),
+        };
+        let shape2_m2 = shape_m * shape_m;
+        let m = n + 2;
+        let mut a = DMatrix::<f64>::zeros(m, m);
+        let mut rhs = DVector::<f64>::zeros(m);
+        for i in 0..n {
+            for j in 0..n {
+                let d = xs[i] - xs[j];
+                a[(i, j)] = (d * d + shape2_m2).sqrt();
+            }
+            let u = xs[i] - center_m;
+            a[(i, n)] = 1.0;
+            a[(i, n + 1)] = u;
+            a[(n, i)] = 1.0;
+            a[(n + 1, i)] = u;
+            rhs[i] = ys[i];
+        }
+        let sol = a.lu().solve(&rhs).ok_or_else(|| {
+            RoadError::Model(format!(
+                "singular MQ system for samples {first}..{last} (stations {:.3}..{:.3} m)",
+                xs[0],
+                xs[n - 1]
+            ))
+        })?;
+        if sol.iter().any(|v| !v.is_finite()) {
+            return Err(RoadError::Model(format!(
+                "ill-conditioned MQ system for samples {first}..{last}"
+            )));
+        }
+        Ok(Self {
+            first,
+            last,
+            center_m,
+            shape2_m2,
+            coeffs: sol.as_slice()[..n].to_vec(),
+            b0: sol[n],
+            b1: sol[n + 1],
+        })
+    }
+
+    #[inline]
+    fn eval(&self, stations: &[f64], s_m: f64) -> f64 {
+        let mut f = self.b0 + self.b1 * (s_m - self.center_m);
+        for (a, &x) in self.coeffs.iter().zip(&stations[self.first..=self.last]) {
+            let d = s_m - x;
+            f += a * (d * d + self.shape2_m2).sqrt();
+        }
+        f
+    }
+}
+
+/// A continuous function of station through a channel's samples (MQ or linear).
+#[derive(Debug, Clone)]
+pub struct Interpolant {
+    stations_m: Vec<f64>,
+    values: Vec<f64>,
+    method: InterpolationMethod,
+    windows: Vec<MqWindow>,
+    /// Blend zones (start, end) between window k and k+1, m.
+    blends_m: Vec<(f64, f64)>,
+}
+
+impl Interpolant {
+    /// Builds the interpolant. `stations_m` must be strictly increasing and finite, with
+    /// as many `values` (finite); the road's validation guarantees it.
+    pub fn new(
+        stations_m: &[f64],
+        values: &[f64],
+        params: &InterpolationParams,
+    ) -> Result<Self, RoadError> {
+        if stations_m.is_empty() || stations_m.len() != values.len() {
+            return Err(RoadError::Model(format!(
+                "interpolant needs equally many stations and values, at least one (got {} and {})",
+                stations_m.len(),
+                values.len()
+            )));
+        }
+        let mut me = Self {
+            stations_m: stations_m.to_vec(),
+            values: values.to_vec(),
+            method: params.method,
+            windows: Vec::new(),
+            blends_m: Vec::new(),
+        };
+        let n = stations_m.len();
+        if params.method == InterpolationMethod::Mq && n >= 3 {
+            let starts = window_starts(n);
+            for &first in &starts {
+                let last = (first + WINDOW_SAMPLES - 1).min(n - 1);
+                me.windows.push(MqWindow::solve(
+                    stations_m,
+                    values,
+                    first,
+                    last,
+                    params.shape_parameter_m,
+                )?);
+            }
+            for k in 0..me.windows.len().saturating_sub(1) {
+                let lo = me.windows[k + 1].first;
+                let hi = me.windows[k].last;
+                let margin = (hi - lo + 1) / 4;
+                me.blends_m.push((stations_m[lo + margin], stations_m[hi - margin]));
+            }
+        }
+        Ok(me)
+    }
+
+    /// The interpolated value at `s_m` (clamped to the sample range: constant beyond the ends).
+    pub fn value_at(&self, s_m: f64) -> f64 {
+        let xs = &self.stations_m;
+        let ys = &self.values;
+        let n = xs.len();
+        if n == 1 || s_m <= xs[0] {
+            return ys[0];
+        }
+        if s_m >= xs[n - 1] {
+            return ys[n - 1];
+        }
+        // Interval j: xs[j] <= s < xs[j+1].
+        let j = xs.partition_point(|&x| x <= s_m) - 1;
+        let (y0, y1) = (ys[j], ys[j + 1]);
+        if self.windows.is_empty() {
+            let t = (s_m - xs[j]) / (xs[j + 1] - xs[j]);
+            return y0 + t * (y1 - y0);
+        }
+        let f = self.mq_value(s_m);
+        if y0 == y1 || self.locally_monotone(j) {
+            f.clamp(y0.min(y1), y0.max(y1))
+        } else {
+            f
+        }
+    }
+
+    fn mq_value(&self, s_m: f64) -> f64 {
+        let k = self.blends_m.partition_point(|&(_, end)| end <= s_m);
+        if k < self.blends_m.len() {
+            let (start, end) = self.blends_m[k];
+            if s_m > start {
+                let t = (s_m - start) / (end - start);
+                let w = t * t * t * (t * (6.0 * t - 15.0) + 10.0);
+                let a = self.windows[k].eval(&self.stations_m, s_m);
+                let b = self.windows[k + 1].eval(&self.stations_m, s_m);
+                return a + w * (b - a);
+            }
+        }
+        self.windows[k].eval(&self.stations_m, s_m)
+    }
+
+    fn locally_monotone(&self, j: usize) -> bool {
+        let ys = &self.values;
+        let lo = j.saturating_sub(1);
+        let hi = (j + 2).min(ys.len() - 1);
+        let w = &ys[lo..=hi];
+        w.windows(2).all(|p| p[1] >= p[0]) || w.windows(2).all(|p| p[1] <= p[0])
+    }
+
+    /// Values on the uniform grid `start_m + i·step_m`, i = 0 … count−1.
+    pub fn sample_grid(&self, start_m: f64, step_m: f64, count: usize) -> Vec<f64> {
+        (0..count).map(|i| self.value_at(start_m + i as f64 * step_m)).collect()
+    }
+
+    /// The method in use (MQ falls back to linear for fewer than three samples).
+    pub fn method(&self) -> InterpolationMethod {
+        if self.windows.is_empty() {
+            InterpolationMethod::Linear
+        } else {
+            self.method
+        }
+    }
+
+    /// The shape parameters used per window, m (empty for linear interpolation).
+    pub fn shape_parameters_m(&self) -> Vec<f64> {
+        self.windows.iter().map(|w| w.shape2_m2.sqrt()).collect()
+    }
+}
+
+/// First sample index of every window: steps of `WINDOW − OVERLAP`, the last aligned to the end.
+fn window_starts(n: usize) -> Vec<usize> {
+    if n <= WINDOW_SAMPLES {
+        return vec![0];
+    }
+    let step = WINDOW_SAMPLES - OVERLAP_SAMPLES;
+    let mut starts = Vec::new();
+    let mut s = 0;
+    while s + WINDOW_SAMPLES < n {
+        starts.push(s);
+        s += step;
+    }
+    starts.push(n - WINDOW_SAMPLES);
+    starts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq5_estimate_is_close_to_the_spacing_for_a_survey_window() {
+        let xs: Vec<f64> = (0..24).map(|i| 5.0 * i as f64).collect();
+        let r = eq5_shape_parameter_m(&xs);
+        // (2/9)·h·n(n²−1)/(n+1)² with h = 5, n = 24.
+        let expected = ((2.0 / 9.0) * 5.0 * 24.0 * 575.0 / 625.0_f64).sqrt();
+        assert!((r - expected).abs() < 1e-9, "{r} vs {expected}");
+    }
+
+    #[test]
+    fn windows_cover_every_sample_with_the_stated_overlap() {
+        for n in [3, 24, 25, 40, 41, 1000] {
+            let starts = window_starts(n);
+            assert_eq!(starts[0], 0);
+            assert_eq!(*starts.last().unwrap() + WINDOW_SAMPLES.min(n) - 1, n - 1);
+            for p in starts.windows(2) {
+                let overlap = p[0] + WINDOW_SAMPLES - p[1];
+                assert!(overlap >= OVERLAP_SAMPLES, "n {n}: overlap {overlap}");
+            }
+        }
+    }
+}

@@ -1,0 +1,286 @@
+//! Curve finding: the road's curvature split into tangents, transitions (spirals) and
+//! circular arcs, robust to survey noise.
+//!
+//! 1. **Smoothing.** The grid curvature is median-filtered (removes outliers, keeps steps
+//!    sharp), then moving-averaged (removes the remaining jitter).
+//! 2. **Hysteresis.** A curve starts where |κ̃| rises above [`SegmentParams::curve_on_per_m`]
+//!    and ends where κ̃, signed toward the curve, falls below `curve_off_per_m`; a change of
+//!    sign always ends it, so reverse curves are two curves. Same-direction parts separated
+//!    by less than `merge_gap_m` are one curve (noise, or a compound curve's junction).
+//! 3. **Extent.** Each curve is extended outward while its curvature keeps its sign above
+//!    `zero_per_m`: the start of the entry spiral and the end of the exit spiral.
+//! 4. **Arcs.** Inside, a point is arc when |κ̃| changes by at most `arc_relative_change`
+//!    of itself across `arc_window_m` (a plateau); runs shorter than `min_arc_length_m` are
+//!    dropped. The radius of an arc run is 1/median |κ̃| over it (robust to noise); a
+//!    compound curve reports its sharpest arc. A curve with no plateau (spiral–spiral)
+//!    has a zero-length arc at its sharpest point.
+
+use serde::{Deserialize, Serialize};
+
+use super::alignment::Road;
+use super::curve::{Curve, Direction};
+use super::iri::iri_m_per_km;
+use super::roughness::{estimate_gd_n0_m3, RoughnessClass};
+use super::surface::Surface;
+
+/// Relative distance from an arc run's median curvature within which the run is extended
+/// to its tangent points.
+const ARC_EXTEND_TOL: f64 = 0.01;
+
+/// Parameters of curve finding (all lengths along the station, m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SegmentParams {
+    /// Length of the median filter on curvature, m. Default 15.
+    pub median_window_m: f64,
+    /// Length of the moving average after the median, m. Default 10.
+    pub mean_window_m: f64,
+    /// |κ| that starts a curve, 1/m. Default 1/2500 (R 2500 m).
+    pub curve_on_per_m: f64,
+    /// Signed κ below which a curve ends, 1/m. Default 1/5000.
+    pub curve_off_per_m: f64,
+    /// κ floor to which a curve's ends are extended, 1/m. Default 1/20 000.
+    pub zero_per_m: f64,
+    /// Curves shorter than this are dropped, m. Default 20.
+    pub min_curve_length_m: f64,
+    /// Same-direction curve parts closer than this are merged, m. Default 15.
+    pub merge_gap_m: f64,
+    /// Window over which an arc's curvature must be nearly constant, m. Default 20.
+    pub arc_window_m: f64,
+    /// Largest relative change of |κ| across `arc_window_m` on an arc. Default 0.05.
+    pub arc_relative_change: f64,
+    /// Shortest arc run, m. Default 10.
+    pub min_arc_length_m: f64,
+}
+
+impl Default for SegmentParams {
+    fn default() -> Self {
+        Self {
+            median_window_m: 15.0,
+            mean_window_m: 10.0,
+            curve_on_per_m: 1.0 / 2500.0,
+            curve_off_per_m: 1.0 / 5000.0,
+            zero_per_m: 1.0 / 20_000.0,
+            min_curve_length_m: 20.0,
+            merge_gap_m: 15.0,
+            arc_window_m: 20.0,
+            arc_relative_change: 0.05,
+            min_arc_length_m: 10.0,
+        }
+    }
+}
+
+/// Median filter of half-width `half` samples (windows truncated at the ends).
+fn median_filter(v: &[f64], half: usize) -> Vec<f64> {
+    if half == 0 {
+        return v.to_vec();
+    }
+    let n = v.len();
+    let mut buf = Vec::with_capacity(2 * half + 1);
+    (0..n)
+        .map(|i| {
+            let lo = i.saturating_sub(half);
+            let hi = (i + half + 1).min(n);
+            buf.clear();
+            buf.extend_from_slice(&v[lo..hi]);
+            let m = buf.len() / 2;
+            let (_, med, _) = buf.select_nth_unstable_by(m, f64::total_cmp);
+            *med
+        })
+        .collect()
+}
+
+/// Moving average of half-width `half` samples (prefix sums; truncated at the ends).
+fn mean_filter(v: &[f64], half: usize) -> Vec<f64> {
+    let n = v.len();
+    let mut prefix = Vec::with_capacity(n + 1);
+    prefix.push(0.0);
+    for x in v {
+        prefix.push(prefix[prefix.len() - 1] + x);
+    }
+    (0..n)
+        .map(|i| {
+            let lo = i.saturating_sub(half);
+            let hi = (i + half + 1).min(n);
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
+}
+
+/// The curvature the classification works on: median then mean filtered.
+pub fn smoothed_curvature(kappa: &[f64], ds_m: f64, p: &SegmentParams) -> Vec<f64> {
+    let half = |len_m: f64| ((len_m / ds_m / 2.0).round() as usize).min(kappa.len() / 2);
+    mean_filter(&median_filter(kappa, half(p.median_window_m)), half(p.mean_window_m))
+}
+
+/// Curved runs `(sign, first, last)` (grid indices, inclusive) by hysteresis and merging.
+fn curved_runs(k: &[f64], ds_m: f64, p: &SegmentParams) -> Vec<(f64, usize, usize)> {
+    let mut runs: Vec<(f64, usize, usize)> = Vec::new();
+    let mut state = 0.0;
+    let mut first = 0;
+    for (i, &v) in k.iter().enumerate() {
+        if state != 0.0 && v * state < p.curve_off_per_m {
+            runs.push((state, first, i - 1));
+            state = 0.0;
+        }
+        if state == 0.0 && v.abs() > p.curve_on_per_m {
+            state = v.signum();
+            first = i;
+        }
+    }
+    if state != 0.0 {
+        runs.push((state, first, k.len() - 1));
+    }
+    let gap = (p.merge_gap_m / ds_m).round() as usize;
+    let mut merged: Vec<(f64, usize, usize)> = Vec::new();
+    for r in runs {
+        match merged.last_mut() {
+            Some(last) if last.0 == r.0 && r.1 <= last.2 + gap + 1 => last.2 = r.2,
+            _ => merged.push(r),
+        }
+    }
+    merged
+}
+
+/// Finds and describes the curves of `road`.
+pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
+    let ds = road.grid_spacing_m();
+    let s0 = road.start_station_m();
+    let k = smoothed_curvature(road.grid_curvature_per_m(), ds, p);
+    let n = k.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let runs = curved_runs(&k, ds, p);
+    let mut extents: Vec<(f64, usize, usize)> = Vec::new();
+    for (idx, &(sign, mut a, mut b)) in runs.iter().enumerate() {
+        let lower = extents.last().map_or(0, |e| e.2);
+        let upper = runs.get(idx + 1).map_or(n - 1, |r| r.1);
+        while a > lower && k[a - 1] * sign > p.zero_per_m {
+            a -= 1;
+        }
+        while b < upper && k[b + 1] * sign > p.zero_per_m {
+            b += 1;
+        }
+        if (b - a) as f64 * ds >= p.min_curve_length_m {
+            extents.push((sign, a, b));
+        }
+    }
+    let heading = road.grid_heading_rad();
+    let cs = road.grid_cross_slope();
+    let grade = road.grid_grade();
+    let (fl, fr) = road.grid_friction();
+    let half_w = ((p.arc_window_m / ds / 2.0).round() as usize).max(1);
+    let min_arc = ((p.min_arc_length_m / ds).round() as usize).max(1);
+    let station = |i: usize| s0 + i as f64 * ds;
+
+    extents
+        .iter()
+        .enumerate()
+        .map(|(no, &(sign, a, b))| {
+            // Arc runs: plateaus of |κ̃|.
+            let is_arc = |i: usize| {
+                let lo = i.saturating_sub(half_w).max(a);
+                let hi = (i + half_w).min(b);
+                let ki = k[i] * sign;
+                ki > p.curve_on_per_m && (k[hi] - k[lo]).abs() <= p.arc_relative_change * ki
+            };
+            let mut arcs: Vec<(usize, usize)> = Vec::new();
+            let mut i = a;
+            while i <= b {
+                if is_arc(i) {
+                    let j0 = i;
+                    while i < b && is_arc(i + 1) {
+                        i += 1;
+                    }
+                    if i - j0 >= min_arc {
+                        // The plateau test needs the whole window on the arc, so it stops
+                        // half a window short of the tangent points: extend each run while
+                        // the curvature stays within `ARC_EXTEND_TOL` of its median.
+                        let mut vals: Vec<f64> = k[j0..=i].iter().map(|v| v * sign).collect();
+                        let m = vals.len() / 2;
+                        let (_, med, _) = vals.select_nth_unstable_by(m, f64::total_cmp);
+                        let med = *med;
+                        let near = |x: f64| (x * sign - med).abs() <= ARC_EXTEND_TOL * med;
+                        let mut lo = j0;
+                        let floor = arcs.last().map_or(a, |r: &(usize, usize)| r.1 + 1);
+                        while lo > floor && near(k[lo - 1]) {
+                            lo -= 1;
+                        }
+                        while i < b && near(k[i + 1]) {
+                            i += 1;
+                        }
+                        arcs.push((lo, i));
+                    }
+                }
+                i += 1;
+            }
+            let (min_radius_m, sharp_i) = if arcs.is_empty() {
+                let (imax, kmax) = (a..=b)
+                    .map(|i| (i, k[i] * sign))
+                    .fold((a, f64::MIN), |acc, x| if x.1 > acc.1 { x } else { acc });
+                (1.0 / kmax, imax)
+            } else {
+                arcs.iter()
+                    .map(|&(j0, j1)| {
+                        let mut vals: Vec<f64> = k[j0..=j1].iter().map(|v| v * sign).collect();
+                        let m = vals.len() / 2;
+                        let (_, med, _) = vals.select_nth_unstable_by(m, f64::total_cmp);
+                        (1.0 / *med, (j0 + j1) / 2)
+                    })
+                    .fold((f64::INFINITY, a), |acc, x| if x.0 < acc.0 { x } else { acc })
+            };
+            let (arc_a, arc_b) = match (arcs.first(), arcs.last()) {
+                (Some(f), Some(l)) => (f.0, l.1),
+                _ => (sharp_i, sharp_i),
+            };
+            let arc_length_m: f64 = arcs.iter().map(|&(j0, j1)| (j1 - j0) as f64 * ds).sum();
+            let superelevation = cs[sharp_i] * sign;
+            let adverse = (arc_a..=arc_b).any(|i| cs[i] * sign < 0.0);
+            let range = a..=b;
+            let fold_min = |v: &[f64]| v[range.clone()].iter().copied().fold(f64::INFINITY, f64::min);
+            let fold_max = |v: &[f64]| v[range.clone()].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (iri, class) = curve_roughness(road, station(a), station(b));
+            Curve {
+                curve_no: no as u32 + 1,
+                start_station_m: station(a),
+                end_station_m: station(b),
+                direction: if sign > 0.0 { Direction::Left } else { Direction::Right },
+                min_radius_m,
+                superelevation,
+                adverse_superelevation: adverse,
+                arc_start_station_m: station(arc_a),
+                arc_end_station_m: station(arc_b),
+                arc_length_m,
+                entry_transition_m: (arc_a - a) as f64 * ds,
+                exit_transition_m: (b - arc_b) as f64 * ds,
+                deflection_deg: (heading[b] - heading[a]).abs().to_degrees(),
+                min_friction_left: fold_min(fl),
+                min_friction_right: fold_min(fr),
+                grade_min: fold_min(grade),
+                grade_max: fold_max(grade),
+                posted_speed_kmh: road.posted_speed_kmh(),
+                design_speed_kmh: road.design_speed_kmh(),
+                iri_m_per_km: iri,
+                iso8608_class: class,
+            }
+        })
+        .collect()
+}
+
+/// IRI (mean of both tracks, m/km) and estimated ISO 8608 class over `[from, to]`.
+fn curve_roughness(road: &Road, from_m: f64, to_m: f64) -> (Option<f64>, Option<String>) {
+    let Some(p) = road.profile() else { return (None, None) };
+    let l = p.track_slice_m(true, from_m, to_m);
+    let r = p.track_slice_m(false, from_m, to_m);
+    let dx = p.spacing_m();
+    let iri = match (iri_m_per_km(&l, dx), iri_m_per_km(&r, dx)) {
+        (Some(a), Some(b)) => Some(0.5 * (a + b)),
+        _ => None,
+    };
+    let class = match (estimate_gd_n0_m3(&l, dx), estimate_gd_n0_m3(&r, dx)) {
+        (Some(a), Some(b)) => Some(RoughnessClass::from_gd_n0_m3((a * b).sqrt()).letter().to_string()),
+        _ => None,
+    };
+    (iri, class)
+}

@@ -1,0 +1,417 @@
+//! The full-vehicle equations of motion (DESIGN §5, seed 000 "Vehicle modeling", seed 003).
+//!
+//! **Degrees of freedom** (state layout, [`FullLayout`]):
+//! - sprung body, 6 DOF: CG position in the world (3), orientation body→world as a unit
+//!   quaternion (4, renormalised after every step — no Euler singularity), velocity and
+//!   angular velocity in body axes (3 + 3). Euler's equation with the full inertia tensor
+//!   (Ixz included): `I·ω̇ = M − ω × I·ω`.
+//! - per wheel station (one side of an axle): suspension bump `z` along the body z axis and
+//!   its rate (the unsprung mass slides on the body, seed 000 "Suspension modeling"), and
+//!   wheel spin ω (`J·ω̇ = τ − r·Fx`, seed 000 "Wheel's rotational movement"; dual tires
+//!   share the spin).
+//! - per tire: the lagged slip angle α' (`dα'/dt = |v_x|/σα·(α − α')`, σα from the tire at
+//!   the current load) and the longitudinal slip κ' as a relaxation state,
+//!   `σκ·dκ'/dt = (ω·r_e − v_x) − |v_x|·κ'` (Pacejka 2012 §7.2, the contact-patch deflection
+//!   model). This is the wheel-spin treatment: the spin ODE no longer sees the tire's slip
+//!   stiffness directly (`J·v/(Cκ·r²)` ≈ ms at low speed), it sees a spring of deflection
+//!   `σκ·κ'`, a ≈ 30 Hz oscillator damped by `|v_x|/σκ`, which explicit RK4 steps stably at
+//!   ≤ 10 ms. At standstill the same spring holds the vehicle (no division by speed).
+//!
+//! **Forces.** Each tire's contact comes from `Surface::surface_at` at the tire's own world
+//! position with its own station hint: road height (alignment, cross slope, profile), normal
+//! and friction μ. The tire's vertical force is `k·penetration + c·rate` clamped ≥ 0 (lift-off
+//! is real, LTR = ±1). The tire model gives Fx, Fy, Mz in the wheel's road-plane frame
+//! (x along the wheel heading projected on the road plane, z the road normal); they are
+//! turned to the world and then to body axes. The body-normal part loads the unsprung mass;
+//! the in-plane part enters the body at the axle's roll centre (jacking through the linkage).
+//! Springs (preloaded to the static load), dampers and anti-roll bars (`k_arb/T²` force pair)
+//! act between unsprung mass and body at the wheel station. Drag ½ρCdA·v² at the CG
+//! (seed 002 table 1), rolling resistance as a moment `f_r·Fz·r` at each wheel.
+//!
+//! **Unsprung masses.** They move with the body in its plane and slide along its z axis. The
+//! body's in-plane translation therefore carries the total mass; the in-plane inertia and
+//! weight of each unsprung mass act on the body at that wheel centre, so the roll moment of a
+//! stiff vehicle is exactly `m·a_y·h` about the ground (the check of `tests/vehicle_*.rs`).
+//! Unsprung heave: `m_u·(a_attach,z + z̈) = F_tire,z − F_spring + m_u·g_z`.
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use super::Vehicle;
+use crate::road::Surface;
+use crate::sim::integrator::System;
+use crate::tire::TireInput;
+use crate::units::G_MPS2;
+
+/// Spin rate below which brake and rolling-resistance moments fade (tanh), rad/s.
+const SPIN_EPS_RADPS: f64 = 0.5;
+
+/// Offsets of the state vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FullLayout {
+    /// Number of wheel stations.
+    pub stations: usize,
+    /// Number of tires.
+    pub tires: usize,
+}
+
+impl FullLayout {
+    /// World position of the sprung CG (x, y, z).
+    pub const POS: usize = 0;
+    /// Orientation quaternion (i, j, k, w), body → world.
+    pub const QUAT: usize = 3;
+    /// Body-frame velocity of the CG.
+    pub const VEL: usize = 7;
+    /// Body-frame angular velocity.
+    pub const OMEGA: usize = 10;
+    /// Start of the per-station block (bump, bump rate, spin).
+    pub const STATIONS: usize = 13;
+    /// Bump of station `s`, m (up = compression).
+    pub fn bump(&self, s: usize) -> usize {
+        Self::STATIONS + 3 * s
+    }
+    /// Bump rate of station `s`, m/s.
+    pub fn bump_rate(&self, s: usize) -> usize {
+        Self::STATIONS + 3 * s + 1
+    }
+    /// Spin of station `s`, rad/s.
+    pub fn spin(&self, s: usize) -> usize {
+        Self::STATIONS + 3 * s + 2
+    }
+    /// Lagged slip angle of tire `t`, rad.
+    pub fn alpha(&self, t: usize) -> usize {
+        Self::STATIONS + 3 * self.stations + 2 * t
+    }
+    /// Relaxed slip ratio of tire `t`.
+    pub fn kappa(&self, t: usize) -> usize {
+        Self::STATIONS + 3 * self.stations + 2 * t + 1
+    }
+    /// Total state dimension.
+    pub fn dim(&self) -> usize {
+        Self::STATIONS + 3 * self.stations + 2 * self.tires
+    }
+}
+
+/// What one evaluation found per tire (kept for telemetry and observation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TireOutput {
+    /// Normal load, N.
+    pub fz_n: f64,
+    /// Longitudinal force, wheel road-plane frame, N.
+    pub fx_n: f64,
+    /// Lateral force, wheel road-plane frame, N.
+    pub fy_n: f64,
+    /// Slip angle used (lagged), rad.
+    pub alpha_rad: f64,
+    /// Slip ratio used (relaxed).
+    pub kappa: f64,
+    /// Road friction under the tire.
+    pub friction: f64,
+    /// Station of the contact point (the next hint), m.
+    pub station_m: f64,
+}
+
+/// Scratch and outputs of the full model's derivative evaluation.
+#[derive(Debug, Clone)]
+pub struct FullWork {
+    /// Per-tire outputs of the latest evaluation.
+    pub tires: Vec<TireOutput>,
+    /// Non-gravity acceleration of the CG in body axes (accelerometer), m/s².
+    pub accel_body: Vector3<f64>,
+    station_force: Vec<Vector3<f64>>,
+    spring_force: Vec<f64>,
+}
+
+impl FullWork {
+    /// Workspace for `v`, with road station hints starting at `station_m`.
+    pub fn new(v: &Vehicle, station_m: f64) -> Self {
+        FullWork {
+            tires: vec![
+                TireOutput {
+                    station_m,
+                    ..TireOutput::default()
+                };
+                v.tires.len()
+            ],
+            accel_body: Vector3::zeros(),
+            station_force: vec![Vector3::zeros(); v.stations.len()],
+            spring_force: vec![0.0; v.stations.len()],
+        }
+    }
+}
+
+/// The full vehicle on a road, with the controls currently held.
+pub struct FullModel<'a> {
+    v: &'a Vehicle,
+    road: &'a dyn Surface,
+    /// Layout of the state vector.
+    pub layout: FullLayout,
+    /// Road-wheel angle of each tire (cos, sin), from the held steering-wheel angle.
+    steer_cs: Vec<(f64, f64)>,
+    /// Drive and brake torque per station, N·m (brake ≥ 0).
+    drive_nm: Vec<f64>,
+    brake_nm: Vec<f64>,
+    gravity_world: Vector3<f64>,
+}
+
+impl<'a> FullModel<'a> {
+    /// The model of `v` on `road`, controls at zero.
+    pub fn new(v: &'a Vehicle, road: &'a dyn Surface) -> Self {
+        let layout = FullLayout {
+            stations: v.stations.len(),
+            tires: v.tires.len(),
+        };
+        FullModel {
+            v,
+            road,
+            layout,
+            steer_cs: vec![(1.0, 0.0); v.tires.len()],
+            drive_nm: vec![0.0; v.stations.len()],
+            brake_nm: vec![0.0; v.stations.len()],
+            gravity_world: Vector3::new(0.0, 0.0, -G_MPS2),
+        }
+    }
+
+    /// Holds new controls: steering-wheel angle (Ackermann to every tire), total drive
+    /// torque (limited by the engine envelope at `speed_mps`, split equally over the
+    /// driven stations — open differentials) and total brake torque (through the pressure
+    /// table, so per axle with the table's bias, clamped to its maximum).
+    pub fn set_controls(&mut self, steer_wheel_rad: f64, drive_torque_nm: f64, brake_torque_nm: f64, speed_mps: f64) {
+        let mut angles = [0.0_f64; 64];
+        let n = self.v.tires.len().min(64);
+        self.v.road_wheel_angles(steer_wheel_rad, &mut angles[..n]);
+        for (k, cs) in self.steer_cs.iter_mut().enumerate().take(n) {
+            *cs = (angles[k].cos(), angles[k].sin());
+        }
+        let drive = drive_torque_nm.max(0.0).min(self.v.drive.max_torque_nm(speed_mps));
+        let per_station = drive / self.v.driven_stations.max(1) as f64;
+        let pressure = self.v.brakes.pressure_for_total(brake_torque_nm.max(0.0));
+        for (s, st) in self.v.stations.iter().enumerate() {
+            self.drive_nm[s] = if self.v.axles[st.axle].driven { per_station } else { 0.0 };
+            self.brake_nm[s] = if brake_torque_nm > 0.0 {
+                self.v.brakes.per_wheel_nm(st.axle, pressure)
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// Initial state: at rest on its springs (zero bump), body aligned with the road plane
+    /// under the CG at (`station_m`, `lateral_offset_m`), rolling at `speed_mps`.
+    pub fn initial_state(&self, station_m: f64, lateral_offset_m: f64, speed_mps: f64) -> Vec<f64> {
+        let v = self.v;
+        let c = self.road.centerline(station_m);
+        let (sh, ch) = c.heading_rad.sin_cos();
+        let x = c.x_m - sh * lateral_offset_m;
+        let y = c.y_m + ch * lateral_offset_m;
+        let sp = self.road.surface_at(x, y, station_m);
+        let n = sp.normal_world;
+        let heading = Vector3::new(ch, sh, 0.0);
+        let ex = (heading - n * heading.dot(&n)).normalize();
+        let ey = n.cross(&ex);
+        let rot = nalgebra::Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[ex, ey, n]));
+        let q = UnitQuaternion::from_rotation_matrix(&rot);
+        // The sprung CG sits h_s above the road along the normal (design heights are static).
+        let pos = Vector3::new(x, y, sp.height_m) + n * v.sprung_cg_height_m;
+        let mut s = vec![0.0; self.layout.dim()];
+        s[0] = pos.x;
+        s[1] = pos.y;
+        s[2] = pos.z;
+        s[3] = q.i;
+        s[4] = q.j;
+        s[5] = q.k;
+        s[6] = q.w;
+        s[FullLayout::VEL] = speed_mps;
+        for (k, st) in v.stations.iter().enumerate() {
+            // Free rolling: ω·r_e = v with r_e = R0 − δ/3 and δ the static tire deflection.
+            let deflection = v.r0_m - (st.z_body_m + v.sprung_cg_height_m);
+            let r_eff = (v.r0_m - deflection / 3.0).max(0.3 * v.r0_m);
+            s[self.layout.spin(k)] = speed_mps / r_eff;
+        }
+        s
+    }
+
+    /// The vehicle simulated.
+    pub fn vehicle(&self) -> &'a Vehicle {
+        self.v
+    }
+
+    /// Rotation body → world of a state.
+    #[inline]
+    pub fn rotation(state: &[f64]) -> Matrix3<f64> {
+        let q = UnitQuaternion::new_normalize(Quaternion::new(state[6], state[3], state[4], state[5]));
+        *q.to_rotation_matrix().matrix()
+    }
+}
+
+impl System for FullModel<'_> {
+    type Work = FullWork;
+
+    fn derivatives(&self, _t_s: f64, x: &[f64], dx: &mut [f64], w: &mut FullWork) {
+        let v = self.v;
+        let lay = &self.layout;
+        let pos = Vector3::new(x[0], x[1], x[2]);
+        let q = Quaternion::new(x[6], x[3], x[4], x[5]);
+        let uq = UnitQuaternion::new_normalize(q);
+        let rm = *uq.to_rotation_matrix().matrix();
+        let rt = rm.transpose();
+        let vel = Vector3::new(x[7], x[8], x[9]);
+        let om = Vector3::new(x[10], x[11], x[12]);
+        let g_body = rt * self.gravity_world;
+
+        // Spring + damper + anti-roll bar force of each station (on the body, +z body).
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let z = x[lay.bump(s)];
+            let zd = x[lay.bump_rate(s)];
+            let other = if st.left { s + 1 } else { s - 1 };
+            let arb = a.arb_npm * (z - x[lay.bump(other)]);
+            w.spring_force[s] = st.preload_n + a.spring_npm * z + a.damper_nspm * zd + arb;
+        }
+
+        let mut f_inplane = Vector3::zeros(); // in-plane tire forces, body axes
+        let mut moment = Vector3::zeros();
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let z = x[lay.bump(s)];
+            let zd = x[lay.bump_rate(s)];
+            let spin = x[lay.spin(s)];
+            let mut f_station = Vector3::zeros();
+            let mut fx_sum_r = 0.0; // Σ Fx·r_loaded + rolling resistance moment
+            for t in st.first_tire..st.first_tire + st.tire_count {
+                let ts = &v.tires[t];
+                let p_body = Vector3::new(st.x_body_m, ts.y_body_m, st.z_body_m + z);
+                let c_world = pos + rm * p_body;
+                let sp = self.road.surface_at(c_world.x, c_world.y, w.tires[t].station_m);
+                let n = sp.normal_world;
+                let d = (c_world.z - sp.height_m) * n.z; // wheel-centre distance from the road plane
+                let pen = v.r0_m - d;
+                // Contact point and its velocity (the patch moves with the unsprung mass).
+                let contact_world = c_world - n * d;
+                let p_contact = rt * (contact_world - pos);
+                let v_contact_body = vel + om.cross(&p_contact) + Vector3::new(0.0, 0.0, zd);
+                let v_centre_body = vel + om.cross(&p_body) + Vector3::new(0.0, 0.0, zd);
+                let v_centre_world = rm * v_centre_body;
+                let pen_rate = -v_centre_world.dot(&n);
+                let fz = if pen > 0.0 {
+                    (v.kt_npm * pen + v.ct_nspm * pen_rate).max(0.0)
+                } else {
+                    0.0
+                };
+                let (cd, sd) = self.steer_cs[t];
+                let hx = rm * Vector3::new(cd, sd, 0.0);
+                let ex = (hx - n * hx.dot(&n)).normalize();
+                let ey = n.cross(&ex);
+                let v_contact_world = rm * v_contact_body;
+                let vx = v_contact_world.dot(&ex);
+                let vy = v_contact_world.dot(&ey);
+                let spin_axis = rm * Vector3::new(-sd, cd, 0.0);
+                let camber = spin_axis.dot(&n).clamp(-1.0, 1.0).asin();
+
+                let alpha_lag = x[lay.alpha(t)];
+                let kappa_lag = x[lay.kappa(t)];
+                let alpha_ss = (-vy).atan2(vx.abs());
+                let sigma_a = v.tire.relaxation_length_m(fz.max(1.0));
+                dx[lay.alpha(t)] = vx.abs() / sigma_a * (alpha_ss - alpha_lag);
+                let r_loaded = (v.r0_m - pen.max(0.0)).max(0.3 * v.r0_m);
+                let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
+                dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / ts.sigma_x_m;
+
+                let forces = v.tire.forces(&TireInput {
+                    fz_n: fz,
+                    slip_angle_rad: alpha_lag,
+                    slip_ratio: kappa_lag,
+                    camber_rad: camber,
+                    road_friction: sp.friction,
+                    speed_mps: vx.abs(),
+                });
+                let f_world = ex * forces.fx_n + ey * forces.fy_n + n * fz;
+                let f_body = rt * f_world;
+                // In-plane part at the roll centre (jacking through the linkage).
+                let f_xy = Vector3::new(f_body.x, f_body.y, 0.0);
+                let r_rc = Vector3::new(st.x_body_m, ts.y_body_m, a.rc_z_body_m);
+                moment += r_rc.cross(&f_xy);
+                moment += rt * (n * forces.mz_nm);
+                f_inplane += f_xy;
+                f_station.z += f_body.z;
+                fx_sum_r += forces.fx_n * r_loaded
+                    + v.rolling_resistance * fz * r_loaded * (spin / SPIN_EPS_RADPS).tanh();
+                w.tires[t] = TireOutput {
+                    fz_n: fz,
+                    fx_n: forces.fx_n,
+                    fy_n: forces.fy_n,
+                    alpha_rad: alpha_lag,
+                    kappa: kappa_lag,
+                    friction: sp.friction,
+                    station_m: sp.station_m,
+                };
+            }
+            w.station_force[s] = f_station;
+            // Wheel spin.
+            let brake = self.brake_nm[s] * (spin / SPIN_EPS_RADPS).tanh();
+            dx[lay.spin(s)] = (self.drive_nm[s] - brake - fx_sum_r) / a.wheel_inertia_kgm2;
+        }
+
+        // Translation: in-plane with the total mass, body-normal with the sprung mass.
+        let m = v.mass_kg;
+        let drag = -v.drag_half_rho_cda * vel.x * vel.x.abs();
+        let mut f_spring_total = 0.0;
+        for s in 0..v.stations.len() {
+            f_spring_total += w.spring_force[s];
+        }
+        let a_x = (f_inplane.x + drag) / m + g_body.x;
+        let a_y = f_inplane.y / m + g_body.y;
+        let a_z = f_spring_total / v.sprung_mass_kg + g_body.z;
+        let a_in = Vector3::new(a_x, a_y, a_z);
+        w.accel_body = Vector3::new(a_x - g_body.x, a_y - g_body.y, a_z - g_body.z);
+        let vdot = a_in - om.cross(&vel);
+
+        // Moments: springs at the stations, unsprung in-plane weight − inertia at the wheel
+        // centres (so the stiff vehicle's roll moment is m·a_y·h about the ground).
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let fs = w.spring_force[s];
+            moment += Vector3::new(st.y_body_m * fs, -st.x_body_m * fs, 0.0);
+            let mu = a.unsprung_station_kg;
+            let f_u = Vector3::new(mu * (g_body.x - a_x), mu * (g_body.y - a_y), 0.0);
+            let p_wc = Vector3::new(st.x_body_m, st.y_body_m, st.z_body_m + x[lay.bump(s)]);
+            moment += p_wc.cross(&f_u);
+        }
+        let omdot = v.inertia_inv * (moment - om.cross(&(v.inertia * om)));
+
+        // Unsprung heave relative to the body.
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let p = Vector3::new(st.x_body_m, st.y_body_m, st.z_body_m + x[lay.bump(s)]);
+            let a_att = a_in + omdot.cross(&p) + om.cross(&om.cross(&p));
+            let zdd = (w.station_force[s].z - w.spring_force[s]) / a.unsprung_station_kg + g_body.z - a_att.z;
+            dx[lay.bump(s)] = x[lay.bump_rate(s)];
+            dx[lay.bump_rate(s)] = zdd;
+        }
+
+        // Kinematics.
+        let pdot = rm * vel;
+        dx[0] = pdot.x;
+        dx[1] = pdot.y;
+        dx[2] = pdot.z;
+        let qdot = q * Quaternion::new(0.0, om.x, om.y, om.z) * 0.5;
+        dx[3] = qdot.i;
+        dx[4] = qdot.j;
+        dx[5] = qdot.k;
+        dx[6] = qdot.w;
+        dx[7] = vdot.x;
+        dx[8] = vdot.y;
+        dx[9] = vdot.z;
+        dx[10] = omdot.x;
+        dx[11] = omdot.y;
+        dx[12] = omdot.z;
+    }
+
+    fn normalize(&self, x: &mut [f64]) {
+        let n = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]).sqrt();
+        if n > 0.0 && n.is_finite() {
+            for e in &mut x[3..7] {
+                *e /= n;
+            }
+        }
+    }
+}

@@ -1,0 +1,814 @@
+openapi: 3.1.0
+info:
+  title: roadaudit
+  version: 0.1.0
+  summary: Batch road-safety audits of horizontal curves by closed-loop driver-vehicle-road simulation.
+  description: |
+    Post a road alignment, queue an audit (vehicle classes x surface conditions), poll it,
+    then read per-curve recommended speeds and the full report (JSON, CSV, GeoJSON, HTML).
+    Errors are `application/problem+json` (RFC 9457) with `type`, `title`, `status`, `detail`
+    and, for invalid input, `field` (a JSON path such as `$.radius_m[3][0]` or `line 4, column 2`).
+    When the server runs with `ROADAUDIT_API_KEY`, every route but `/healthz` needs
+    `Authorization: Bearer <key>`.
+  license:
+    name: Apache-2.0
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
+paths:
+  /healthz:
+    get:
+      operationId: healthz
+      summary: Liveness and database check (never needs the API key).
+      security: []
+      responses:
+        "200":
+          description: The service and its database answer.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Health"
+              example:
+                status: ok
+                database: ok
+        "503":
+          description: The database does not answer.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Health"
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus metrics (requests by route and status, audits by state, runs simulated, durations).
+      responses:
+        "200":
+          description: Prometheus text exposition format 0.0.4.
+          content:
+            text/plain:
+              schema:
+                type: string
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /openapi.yaml:
+    get:
+      operationId: openapi
+      summary: This document.
+      responses:
+        "200":
+          description: OpenAPI 3.1 YAML.
+          content:
+            application/yaml:
+              schema:
+                type: string
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /v1/roads:
+    post:
+      operationId: createRoad
+      summary: Upload a road file; it is parsed, its curves found, and the original stored with its SHA-256.
+      description: |
+        The format comes from Content-Type (`application/json` native road JSON, `text/csv`),
+        or is sniffed from the content when Content-Type is absent or `application/octet-stream`.
+        A rejected file stores nothing.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/RoadFile"
+          text/csv:
+            schema:
+              type: string
+              description: "Header `station_m,radius_m,cross_slope,grade,friction_left,friction_right[,lane_width_m]`; road-level fields as `# key: value` lines before it."
+          application/octet-stream:
+            schema:
+              type: string
+              format: binary
+      responses:
+        "201":
+          description: Stored.
+          headers:
+            Location:
+              schema:
+                type: string
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Road"
+              example:
+                id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                name: G31 provincial highway, curve near Shaoxing
+                length_m: 700.0
+                format: native_json
+                content_type: application/json
+                sha256: 9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08
+                original_bytes: 612
+                created_at: "2026-12-13T09:00:00.000Z"
+                warnings: []
+                curves:
+                  - curve_no: 1
+                    start_station_m: 150.0
+                    end_station_m: 480.0
+                    direction: left
+                    min_radius_m: 287.0
+                    superelevation: 0.054
+        "400":
+          $ref: "#/components/responses/Problem"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "413":
+          $ref: "#/components/responses/Problem"
+        "415":
+          $ref: "#/components/responses/Problem"
+        "422":
+          description: Not a valid road; `field` names the JSON path or line. Nothing stored.
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+              example:
+                type: /problems/invalid-road
+                title: Invalid road file
+                status: 422
+                detail: "invalid road: $.radius_m[3][1]: expected a radius in m (number) or null, found \"abc\""
+                field: "$.radius_m[3][1]"
+  /v1/roads/{road_id}:
+    get:
+      operationId: getRoad
+      summary: A stored road with its curves.
+      parameters:
+        - $ref: "#/components/parameters/RoadId"
+      responses:
+        "200":
+          description: The road.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Road"
+              example:
+                id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                name: G31 provincial highway, curve near Shaoxing
+                length_m: 700.0
+                format: native_json
+                content_type: application/json
+                sha256: 9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08
+                original_bytes: 612
+                created_at: "2026-12-13T09:00:00.000Z"
+                warnings: []
+                curves: []
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /v1/roads/{road_id}/curves:
+    get:
+      operationId: getCurves
+      summary: The curves of a stored road, numbered 1, 2, ... along the road.
+      parameters:
+        - $ref: "#/components/parameters/RoadId"
+      responses:
+        "200":
+          description: The curves.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [road_id, curves]
+                properties:
+                  road_id:
+                    type: string
+                  curves:
+                    type: array
+                    items:
+                      $ref: "#/components/schemas/Curve"
+              example:
+                road_id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                curves: []
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /v1/roads/{road_id}/curves/{curve_no}/recommended-speeds:
+    get:
+      operationId: getRecommendedSpeeds
+      summary: Recommended speeds of one curve from the latest finished audit of the road (stored results, no simulation).
+      parameters:
+        - $ref: "#/components/parameters/RoadId"
+        - name: curve_no
+          in: path
+          required: true
+          schema:
+            type: integer
+            minimum: 1
+        - name: vehicle
+          in: query
+          required: false
+          description: Only this vehicle id.
+          schema:
+            type: string
+        - name: condition
+          in: query
+          required: false
+          description: Only this surface condition.
+          schema:
+            type: string
+            examples: [measured, dry, wet, slippery, icy]
+      responses:
+        "200":
+          description: The recommendations.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Recommendations"
+              example:
+                road_id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                curve_no: 1
+                audit_id: 0d5c2c36-4b8e-4f7c-9a53-6c1d2e3f4a5b
+                recommendations:
+                  - vehicle: suv
+                    condition: dry
+                    recommended_speed_kmh: 75
+                    governing_criterion: comfort
+                    limits:
+                      side_slip_kmh: 152.0
+                      rollover_kmh: null
+                      lane_departure_kmh: 160.0
+                      comfort_kmh: 84.0
+                      side_friction_kmh: 120.0
+                    point_mass_speed_kmh: 84.0
+                    consistency: good
+                    advisory_needed: true
+                    runs: 24
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          description: Unknown road or curve, or no finished audit of the road yet.
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+  /v1/audits:
+    post:
+      operationId: createAudit
+      summary: Queue an audit; answers 202 at once.
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          required: false
+          description: The same key with the same body returns the same audit; with a different body, 422.
+          schema:
+            type: string
+            maxLength: 255
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/AuditRequest"
+            example:
+              road_id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+              vehicles: [suv]
+              conditions: [dry]
+              options:
+                safety_margin: 0.182
+      responses:
+        "202":
+          description: Queued (or, for a repeated Idempotency-Key, the earlier audit).
+          headers:
+            Location:
+              schema:
+                type: string
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Audit"
+              example:
+                id: 0d5c2c36-4b8e-4f7c-9a53-6c1d2e3f4a5b
+                road_id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                status: queued
+                progress:
+                  done: 0
+                  total: 0
+                vehicles: [suv]
+                conditions: [dry]
+                attempts: 0
+                error: null
+                created_at: "2026-12-13T09:00:01.000Z"
+                started_at: null
+                finished_at: null
+                report_url: /v1/audits/0d5c2c36-4b8e-4f7c-9a53-6c1d2e3f4a5b/report
+        "400":
+          $ref: "#/components/responses/Problem"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "413":
+          $ref: "#/components/responses/Problem"
+        "415":
+          $ref: "#/components/responses/Problem"
+        "422":
+          description: Invalid request (unknown vehicle or condition, bad options, invalid inline road, Idempotency-Key reused with another body).
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+        "429":
+          description: The queue is full; retry after `Retry-After` seconds.
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+  /v1/audits/{audit_id}:
+    get:
+      operationId: getAudit
+      summary: Status and progress of an audit.
+      parameters:
+        - $ref: "#/components/parameters/AuditId"
+      responses:
+        "200":
+          description: The audit.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Audit"
+              example:
+                id: 0d5c2c36-4b8e-4f7c-9a53-6c1d2e3f4a5b
+                road_id: 5b1f0a52-8d0e-4a43-9d6e-2f3b8f0c9a11
+                status: running
+                progress:
+                  done: 12
+                  total: 40
+                vehicles: [suv]
+                conditions: [dry]
+                attempts: 1
+                error: null
+                created_at: "2026-12-13T09:00:01.000Z"
+                started_at: "2026-12-13T09:00:01.100Z"
+                finished_at: null
+                report_url: /v1/audits/0d5c2c36-4b8e-4f7c-9a53-6c1d2e3f4a5b/report
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+    delete:
+      operationId: cancelAudit
+      summary: Cancel a queued or running audit (running work stops within a second); a finished audit is left as it is.
+      parameters:
+        - $ref: "#/components/parameters/AuditId"
+      responses:
+        "200":
+          description: The audit as it now stands.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Audit"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /v1/audits/{audit_id}/report:
+    get:
+      operationId: getReport
+      summary: The report of a succeeded audit, as JSON, CSV, GeoJSON or HTML (by Accept or ?format=).
+      parameters:
+        - $ref: "#/components/parameters/AuditId"
+        - name: format
+          in: query
+          required: false
+          description: Overrides Accept.
+          schema:
+            type: string
+            enum: [json, csv, geojson, html]
+      responses:
+        "200":
+          description: The report.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/AuditReport"
+              example:
+                road:
+                  name: G31 provincial highway, curve near Shaoxing
+                  length_m: 700.0
+                  design_speed_kmh: 80
+                  posted_speed_kmh: 80
+                assumptions:
+                  safety_margin: 0.182
+                  ltr_limit: 0.8
+                  speed_step_kmh: 5
+                  roughness: ISO 8608 B, seed 0
+                  max_speed_kmh: 160
+                  telemetry_period_s: 0.01
+                curves: []
+            text/csv:
+              schema:
+                type: string
+                description: One row per curve x vehicle x condition.
+            application/geo+json:
+              schema:
+                type: object
+                description: FeatureCollection; a LineString Feature per curve (local plan metres), results as properties.
+            text/html:
+              schema:
+                type: string
+                description: A page with a plan-view SVG (curves coloured by advisory) and a table.
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+        "406":
+          $ref: "#/components/responses/Problem"
+        "409":
+          description: The audit has not succeeded (queued, running, failed or cancelled).
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+  /v1/vehicles:
+    get:
+      operationId: listVehicles
+      summary: Built-in vehicle classes and custom vehicles.
+      responses:
+        "200":
+          description: The vehicles.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [vehicles]
+                properties:
+                  vehicles:
+                    type: array
+                    items:
+                      $ref: "#/components/schemas/VehicleSummary"
+              example:
+                vehicles:
+                  - id: suv
+                    name: Honda CR-V (seed 002 table 1)
+                    source: builtin
+                    mass_kg: 1500
+                    axle_count: 2
+                    width_m: 1.82
+                    cg_height_m: 0.65
+                    wheelbase_m: 2.62
+                    max_speed_kmh: 180
+                    tires: [1L, 1R, 2L, 2R]
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+    post:
+      operationId: createVehicle
+      summary: Register a custom vehicle (parameter JSON; tire as inline .tir text or a built-in tire name).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [vehicle]
+              additionalProperties: false
+              properties:
+                vehicle:
+                  type: object
+                  description: Vehicle parameters (schema of crates/dvres/vehicles/*.json); `id` names it in audits; `tire` is `{"model":"pac2002","tir":"<built-in name>"}` unless `tir` is given.
+                tir:
+                  type: string
+                  description: Inline .tir (PAC2002) text for the vehicle's tire.
+      responses:
+        "201":
+          description: Registered.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/VehicleSummary"
+              example:
+                id: my_van
+                name: Delivery van
+                source: custom
+                mass_kg: 3200
+                axle_count: 2
+                width_m: 2.0
+                cg_height_m: 0.9
+                wheelbase_m: 3.4
+                max_speed_kmh: 150
+                tires: [1L, 1R, 2L, 2R]
+        "400":
+          $ref: "#/components/responses/Problem"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "409":
+          description: The id is a built-in class or exists already.
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Problem"
+        "422":
+          $ref: "#/components/responses/Problem"
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: The value of ROADAUDIT_API_KEY, when the server has one.
+  parameters:
+    RoadId:
+      name: road_id
+      in: path
+      required: true
+      schema:
+        type: string
+    AuditId:
+      name: audit_id
+      in: path
+      required: true
+      schema:
+        type: string
+  responses:
+    Problem:
+      description: An error, as RFC 9457 problem details.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Problem"
+    NotFound:
+      description: No such id.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Problem"
+          example:
+            type: /problems/not-found
+            title: Not found
+            status: 404
+            detail: road "nope" not found
+    Unauthorized:
+      description: Missing or wrong `Authorization: Bearer <key>` (only when the server has an API key).
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Problem"
+          example:
+            type: /problems/unauthorized
+            title: Unauthorized
+            status: 401
+            detail: missing or invalid API key
+  schemas:
+    Problem:
+      type: object
+      required: [type, title, status, detail]
+      properties:
+        type:
+          type: string
+          description: "`/problems/<slug>`: not-found, no-results, invalid-road, invalid-request, malformed-json, unsupported-media-type, not-acceptable, payload-too-large, conflict, idempotency-key-reused, unauthorized, queue-full, unavailable, internal."
+        title:
+          type: string
+        status:
+          type: integer
+        detail:
+          type: string
+        field:
+          type: string
+          description: JSON path or `line N, column C` of the offending input.
+        audit_id:
+          type: string
+          description: For idempotency-key-reused, the audit the key belongs to.
+    Health:
+      type: object
+      required: [status, database]
+      properties:
+        status:
+          type: string
+          enum: [ok, unavailable]
+        database:
+          type: string
+    RoadFile:
+      type: object
+      description: Native road JSON (DESIGN section 4). Channels are lists of [station_m, value] pairs.
+      required: [name, cross_slope]
+      properties:
+        name:
+          type: string
+        design_speed_kmh:
+          type: number
+        posted_speed_kmh:
+          type: number
+        lane_width_m:
+          oneOf:
+            - type: number
+            - type: array
+        radius_m:
+          type: array
+          items:
+            type: array
+        curvature_per_m:
+          type: array
+          items:
+            type: array
+        cross_slope:
+          type: array
+        grade:
+          type: array
+        friction_left:
+          type: array
+        friction_right:
+          type: array
+        roughness:
+          type: [object, "null"]
+        profile:
+          type: object
+        interpolation:
+          type: object
+    Curve:
+      type: object
+      description: A horizontal curve (entry transition, arc(s), exit transition); field names of the report (DESIGN section 7).
+      required: [curve_no, start_station_m, end_station_m, direction, min_radius_m, superelevation]
+      properties:
+        curve_no:
+          type: integer
+        start_station_m:
+          type: number
+        end_station_m:
+          type: number
+        direction:
+          type: string
+          enum: [left, right]
+        min_radius_m:
+          type: number
+        superelevation:
+          type: number
+          description: Cross slope at the sharpest point signed toward the inside (negative = adverse).
+    Road:
+      type: object
+      required: [id, name, length_m, format, sha256, curves]
+      properties:
+        id:
+          type: string
+        name:
+          type: string
+        length_m:
+          type: number
+        format:
+          type: string
+        content_type:
+          type: [string, "null"]
+        sha256:
+          type: string
+          description: SHA-256 of the original file, hex.
+        original_bytes:
+          type: integer
+        created_at:
+          type: string
+          format: date-time
+        warnings:
+          type: array
+          items:
+            type: string
+        curves:
+          type: array
+          items:
+            $ref: "#/components/schemas/Curve"
+    AuditRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of road_id and road.
+      properties:
+        road_id:
+          type: string
+        road:
+          $ref: "#/components/schemas/RoadFile"
+        vehicles:
+          type: array
+          items:
+            type: string
+          description: Class ids (sedan, suv, bus, truck, heavy_duty) or custom vehicle ids.
+        conditions:
+          type: array
+          items:
+            type: string
+            enum: [measured, dry, wet, slippery, icy]
+        options:
+          type: object
+          description: "Audit options: safety_margin (0.182), ltr_limit (0.8), speed_step_kmh (5), max_speed_kmh (160), ..."
+    Audit:
+      type: object
+      required: [id, road_id, status, progress]
+      properties:
+        id:
+          type: string
+        road_id:
+          type: string
+        status:
+          type: string
+          enum: [queued, running, succeeded, failed, cancelled]
+        progress:
+          type: object
+          required: [done, total]
+          properties:
+            done:
+              type: integer
+              description: Closed-loop runs done.
+            total:
+              type: integer
+              description: Runs planned (an upper bound while running).
+        vehicles:
+          type: array
+          items:
+            type: string
+        conditions:
+          type: array
+          items:
+            type: string
+        attempts:
+          type: integer
+          description: Worker starts (2 after a restart interrupted a run).
+        error:
+          type: [string, "null"]
+        created_at:
+          type: string
+        started_at:
+          type: [string, "null"]
+        finished_at:
+          type: [string, "null"]
+        report_url:
+          type: string
+    Recommendations:
+      type: object
+      required: [road_id, curve_no, audit_id, recommendations]
+      properties:
+        road_id:
+          type: string
+        curve_no:
+          type: integer
+        audit_id:
+          type: string
+        recommendations:
+          type: array
+          items:
+            type: object
+            required: [vehicle, condition, recommended_speed_kmh, governing_criterion]
+            properties:
+              vehicle:
+                type: string
+              condition:
+                type: string
+              recommended_speed_kmh:
+                type: number
+              governing_criterion:
+                type: string
+                enum: [side_friction, rollover, lane_departure, comfort]
+              limits:
+                type: object
+              point_mass_speed_kmh:
+                type: [number, "null"]
+              consistency:
+                type: string
+                enum: [good, fair, poor]
+              advisory_needed:
+                type: boolean
+              runs:
+                type: integer
+    AuditReport:
+      type: object
+      description: The audit report JSON contract (DESIGN section 7).
+      required: [road, assumptions, curves]
+      properties:
+        road:
+          type: object
+        assumptions:
+          type: object
+        curves:
+          type: array
+          items:
+            type: object
+    VehicleSummary:
+      type: object
+      required: [id, name, source]
+      properties:
+        id:
+          type: string
+        name:
+          type: string
+        source:
+          type: string
+          enum: [builtin, custom]
+        mass_kg:
+          type: number
+        axle_count:
+          type: integer
+        width_m:
+          type: number
+        cg_height_m:
+          type: number
+        wheelbase_m:
+          type: number
+        max_speed_kmh:
+          type: number
+        tires:
+          type: array
+          items:
+            type: string

@@ -1,0 +1,283 @@
+//! Audit routes: queue, poll, cancel, report.
+
+use axum::extract::{Path, Query, State};
+use axum::http::{header, HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::extract::AppJson;
+use super::roads::import_and_store;
+use super::{sha256_hex, ApiError, AppState};
+use crate::jobs::{InputError, JobRequest, JobVehicle};
+use crate::report::{self, ReportFormat};
+use crate::store::{AuditRow, AuditStatus, CreateOutcome, NewAudit};
+
+/// The body of `POST /v1/audits`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AuditRequestBody {
+    /// A stored road.
+    pub road_id: Option<String>,
+    /// Or an inline native road JSON object (stored as a road first).
+    pub road: Option<Value>,
+    /// Vehicle class ids or custom vehicle ids. Default: the engine's default set.
+    pub vehicles: Option<Vec<String>>,
+    /// Surface conditions. Default: the engine's default set.
+    pub conditions: Option<Vec<String>>,
+    /// Audit options (`safety_margin`, `ltr_limit`, `speed_step_kmh`, `max_speed_kmh`, …).
+    pub options: Option<Value>,
+}
+
+/// `{done, total}` runs.
+#[derive(Debug, Serialize)]
+pub struct ProgressBody {
+    done: i64,
+    total: i64,
+}
+
+/// The JSON shape of an audit.
+#[derive(Debug, Serialize)]
+pub struct AuditBody {
+    id: String,
+    road_id: String,
+    status: AuditStatus,
+    progress: ProgressBody,
+    vehicles: Vec<String>,
+    conditions: Vec<String>,
+    attempts: i64,
+    error: Option<String>,
+    created_at: String,
+    started_at: Option<String>,
+    finished_at: Option<String>,
+    report_url: String,
+}
+
+impl AuditBody {
+    fn from_row(row: AuditRow) -> Self {
+        let request: Option<JobRequest> = serde_json::from_str(&row.request_json).ok();
+        let (vehicles, conditions) = match request {
+            Some(r) => (r.vehicles.into_iter().map(|v| v.id).collect(), r.conditions),
+            None => (Vec::new(), Vec::new()),
+        };
+        Self {
+            report_url: format!("/v1/audits/{}/report", row.id),
+            id: row.id,
+            road_id: row.road_id,
+            status: row.status,
+            progress: ProgressBody { done: row.done, total: row.total },
+            vehicles,
+            conditions,
+            attempts: row.attempts,
+            error: row.error,
+            created_at: row.created_at,
+            started_at: row.started_at,
+            finished_at: row.finished_at,
+        }
+    }
+}
+
+async fn resolve_vehicles(state: &AppState, ids: &[String]) -> Result<Vec<JobVehicle>, ApiError> {
+    if ids.is_empty() {
+        return Err(ApiError::InvalidInput(InputError::new("$.vehicles", "expected at least one vehicle id")));
+    }
+    let builtin: Vec<String> = state.engine.vehicle_classes().into_iter().map(|v| v.id).collect();
+    let mut out = Vec::with_capacity(ids.len());
+    for (i, id) in ids.iter().enumerate() {
+        if out.iter().any(|v: &JobVehicle| &v.id == id) {
+            return Err(ApiError::InvalidInput(InputError::new(format!("$.vehicles[{i}]"), format!("vehicle {id:?} listed twice"))));
+        }
+        if builtin.iter().any(|b| b == id) {
+            out.push(JobVehicle { id: id.clone(), params: None, tir_text: None });
+        } else if let Some(custom) = state.store.vehicle(id).await? {
+            out.push(JobVehicle { id: id.clone(), params: Some(custom.params), tir_text: custom.tir_text });
+        } else {
+            return Err(ApiError::InvalidInput(InputError::new(
+                format!("$.vehicles[{i}]"),
+                format!("unknown vehicle {id:?}: expected a class id ({}) or a vehicle posted to /v1/vehicles", builtin.join(", ")),
+            )));
+        }
+    }
+    Ok(out)
+}
+
+/// `POST /v1/audits` → 202 with the queued audit (or the earlier one for a repeated
+/// `Idempotency-Key`).
+pub async fn create_audit(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    AppJson(raw): AppJson<Value>,
+) -> Result<Response, ApiError> {
+    let request_sha256 = sha256_hex(&serde_json::to_vec(&raw).unwrap_or_default());
+    let key = match headers.get("idempotency-key") {
+        Some(v) => Some(
+            v.to_str()
+                .ok()
+                .map(str::trim)
+                .filter(|k| !k.is_empty() && k.len() <= 255)
+                .ok_or_else(|| ApiError::InvalidInput(InputError::new("Idempotency-Key", "expected 1 to 255 visible ASCII characters")))?
+                .to_string(),
+        ),
+        None => None,
+    };
+    // A repeat is answered before anything else happens (no second inline road stored).
+    if let Some(k) = &key {
+        if let Some(existing) = state.store.audit_by_key(k).await? {
+            return idempotent_answer(existing, k, &request_sha256);
+        }
+    }
+    let body: AuditRequestBody = serde_json::from_value(raw)
+        .map_err(|e| ApiError::InvalidInput(InputError::new("$", e.to_string())))?;
+    let vehicles = body.vehicles.clone().unwrap_or_else(|| state.engine.default_vehicles());
+    let vehicles = resolve_vehicles(&state, &vehicles).await?;
+    let conditions = body.conditions.clone().unwrap_or_else(|| state.engine.default_conditions());
+    if conditions.is_empty() {
+        return Err(ApiError::InvalidInput(InputError::new("$.conditions", "expected at least one condition")));
+    }
+    let options = body.options.clone().unwrap_or_else(|| Value::Object(Default::default()));
+    state.engine.check_plan(&conditions, &options).map_err(ApiError::InvalidInput)?;
+
+    let road_id = match (&body.road_id, &body.road) {
+        (Some(_), Some(_)) => {
+            return Err(ApiError::InvalidInput(InputError::new("$", "expected exactly one of road_id and road, found both")))
+        }
+        (None, None) => return Err(ApiError::InvalidInput(InputError::new("$", "expected one of road_id and road"))),
+        (Some(id), None) => match state.store.road(id).await? {
+            Some(r) => r.id,
+            None => return Err(ApiError::InvalidInput(InputError::new("$.road_id", format!("no stored road {id:?}")))),
+        },
+        (None, Some(road)) => {
+            let bytes = serde_json::to_vec(road).map_err(|e| ApiError::Internal(e.to_string()))?;
+            let stored = import_and_store(&state, bytes, Some("application/json".into())).await.map_err(|e| match e {
+                ApiError::InvalidRoad(mut ie) => {
+                    ie.location = ie.location.replacen('$', "$.road", 1);
+                    ApiError::InvalidRoad(ie)
+                }
+                other => other,
+            })?;
+            stored.id
+        }
+    };
+    let request = JobRequest { vehicles, conditions, options };
+    let new = NewAudit {
+        id: uuid::Uuid::new_v4().to_string(),
+        road_id,
+        request_json: serde_json::to_string(&request).map_err(|e| ApiError::Internal(e.to_string()))?,
+        request_sha256: request_sha256.clone(),
+        idempotency_key: key.clone(),
+    };
+    match state.store.create_audit(&new, state.config.max_queued).await? {
+        CreateOutcome::Created(row) => {
+            state.jobs.notify();
+            tracing::info!(audit_id = %row.id, "audit queued");
+            Ok(accepted(row))
+        }
+        CreateOutcome::Existing(row) => Ok(accepted(row)),
+        CreateOutcome::KeyConflict(row) => Err(ApiError::IdempotencyMismatch { key: key.unwrap_or_default(), audit_id: row.id }),
+        CreateOutcome::QueueFull => Err(ApiError::QueueFull { max_queued: state.config.max_queued }),
+    }
+}
+
+fn idempotent_answer(existing: AuditRow, key: &str, request_sha256: &str) -> Result<Response, ApiError> {
+    if existing.request_sha256 == request_sha256 {
+        Ok(accepted(existing))
+    } else {
+        Err(ApiError::IdempotencyMismatch { key: key.to_string(), audit_id: existing.id })
+    }
+}
+
+fn accepted(row: AuditRow) -> Response {
+    let location = format!("/v1/audits/{}", row.id);
+    (StatusCode::ACCEPTED, [(header::LOCATION, location)], AppJson(AuditBody::from_row(row))).into_response()
+}
+
+async fn load_audit(state: &AppState, audit_id: &str) -> Result<AuditRow, ApiError> {
+    state.store.audit(audit_id).await?.ok_or_else(|| ApiError::NotFound { what: "audit", id: audit_id.to_string() })
+}
+
+/// `GET /v1/audits/{audit_id}`.
+pub async fn get_audit(State(state): State<AppState>, Path(audit_id): Path<String>) -> Result<AppJson<AuditBody>, ApiError> {
+    Ok(AppJson(AuditBody::from_row(load_audit(&state, &audit_id).await?)))
+}
+
+/// `DELETE /v1/audits/{audit_id}`: cancels a queued or running audit (a finished one is
+/// left as it is); answers the audit as it now stands.
+pub async fn cancel_audit(State(state): State<AppState>, Path(audit_id): Path<String>) -> Result<AppJson<AuditBody>, ApiError> {
+    let row = state
+        .store
+        .cancel(&audit_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound { what: "audit", id: audit_id.clone() })?;
+    if row.status == AuditStatus::Cancelled {
+        state.jobs.signal_cancel(&audit_id);
+    }
+    Ok(AppJson(AuditBody::from_row(row)))
+}
+
+/// `?format=` on the report route (overrides `Accept`).
+#[derive(Debug, Deserialize)]
+pub struct ReportQuery {
+    format: Option<String>,
+}
+
+/// Picks the report format from `?format=` or the `Accept` header (JSON when absent or `*/*`).
+pub fn negotiate(headers: &HeaderMap, query: Option<&str>) -> Result<ReportFormat, ApiError> {
+    if let Some(f) = query {
+        return f.parse::<ReportFormat>().map_err(|e| ApiError::InvalidInput(InputError::new("format", e.to_string())));
+    }
+    let accept = headers.get(header::ACCEPT).and_then(|v| v.to_str().ok()).unwrap_or("");
+    if accept.trim().is_empty() {
+        return Ok(ReportFormat::Json);
+    }
+    for part in accept.split(',') {
+        let media = part.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+        let format = match media.as_str() {
+            "application/json" | "*/*" | "application/*" => Some(ReportFormat::Json),
+            "text/csv" | "text/*" => Some(ReportFormat::Csv),
+            "application/geo+json" => Some(ReportFormat::GeoJson),
+            "text/html" => Some(ReportFormat::Html),
+            _ => None,
+        };
+        if let Some(f) = format {
+            return Ok(f);
+        }
+    }
+    Err(ApiError::NotAcceptable(format!(
+        "Accept {accept:?}: the report is available as application/json, text/csv, application/geo+json or text/html"
+    )))
+}
+
+/// `GET /v1/audits/{audit_id}/report`.
+pub async fn get_report(
+    State(state): State<AppState>,
+    Path(audit_id): Path<String>,
+    Query(query): Query<ReportQuery>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let format = negotiate(&headers, query.format.as_deref())?;
+    let row = load_audit(&state, &audit_id).await?;
+    match row.status {
+        AuditStatus::Succeeded => {}
+        AuditStatus::Failed => {
+            return Err(ApiError::Conflict(format!(
+                "audit {audit_id} failed: {}",
+                row.error.unwrap_or_else(|| "no detail".into())
+            )))
+        }
+        other => return Err(ApiError::Conflict(format!("audit {audit_id} is {}; no report", other.as_str()))),
+    }
+    let json = state
+        .store
+        .audit_report_json(&audit_id)
+        .await?
+        .ok_or_else(|| ApiError::Internal(format!("succeeded audit {audit_id} has no report")))?;
+    let report: dvres::audit::report::AuditReport =
+        serde_json::from_str(&json).map_err(|e| ApiError::Internal(format!("stored report {audit_id}: {e}")))?;
+    let road = state
+        .store
+        .road(&row.road_id)
+        .await?
+        .ok_or_else(|| ApiError::Internal(format!("road {} of audit {audit_id} missing", row.road_id)))?;
+    let text = report::render_with_plan(&report, &road.plan, format).map_err(|e| ApiError::Internal(e.to_string()))?;
+    Ok(([(header::CONTENT_TYPE, format.content_type())], text).into_response())
+}

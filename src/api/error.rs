@@ -1,0 +1,251 @@
+//! The HTTP layer's one error type, rendered as `application/problem+json` (RFC 9457).
+//!
+//! Every handler returns `Result<_, ApiError>`. [`ApiError::into_response`] builds the
+//! problem body and attaches the error to the response's extensions; the request middleware
+//! ([`super::observe`]) logs it ONCE with the request's span. 5xx bodies carry a generic
+//! detail only; the internal cause goes to the log.
+
+use axum::extract::rejection::{BytesRejection, JsonRejection};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+
+use crate::jobs::{ImportError, InputError};
+use crate::store::StoreError;
+
+/// Everything a request can fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum ApiError {
+    /// An id in the path names nothing (404).
+    #[error("{what} {id:?} not found")]
+    NotFound {
+        /// `road`, `audit`, `curve`, …
+        what: &'static str,
+        /// The id asked for.
+        id: String,
+    },
+    /// Nothing stored yet answers the question (404), e.g. no finished audit of a road.
+    #[error("{0}")]
+    NoResults(String),
+    /// The road file is not a valid road (422); nothing was stored.
+    #[error("invalid road: {0}")]
+    InvalidRoad(InputError),
+    /// A request body field is invalid (422).
+    #[error("invalid request: {0}")]
+    InvalidInput(InputError),
+    /// The body is not well-formed JSON (400).
+    #[error("malformed JSON: {0}")]
+    MalformedJson(String),
+    /// The Content-Type is not one this route reads (415).
+    #[error("unsupported media type: {0}")]
+    UnsupportedMediaType(String),
+    /// The report cannot be given in any format the client accepts (406).
+    #[error("not acceptable: {0}")]
+    NotAcceptable(String),
+    /// The body exceeds the configured limit (413).
+    #[error("request body larger than {limit_bytes} bytes")]
+    PayloadTooLarge {
+        /// The limit, bytes.
+        limit_bytes: usize,
+    },
+    /// The request conflicts with stored state (409), e.g. a vehicle id taken, a report of
+    /// an audit that has not finished.
+    #[error("{0}")]
+    Conflict(String),
+    /// An `Idempotency-Key` reused with a different body (422).
+    #[error("Idempotency-Key {key:?} was used with a different request body (audit {audit_id})")]
+    IdempotencyMismatch {
+        /// The key.
+        key: String,
+        /// The audit it belongs to.
+        audit_id: String,
+    },
+    /// Missing or wrong API key (401).
+    #[error("missing or invalid API key")]
+    Unauthorized,
+    /// The audit queue is full (429).
+    #[error("the audit queue is full ({max_queued} queued); retry later")]
+    QueueFull {
+        /// Configured maximum.
+        max_queued: u32,
+    },
+    /// A dependency (the database) is unavailable (503).
+    #[error("service unavailable")]
+    Unavailable(String),
+    /// A bug or an unexpected failure (500). The text is logged, never sent.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl From<StoreError> for ApiError {
+    fn from(e: StoreError) -> Self {
+        match &e {
+            StoreError::Db(sqlx::Error::PoolTimedOut) => ApiError::Unavailable(e.to_string()),
+            _ => ApiError::Internal(e.to_string()),
+        }
+    }
+}
+
+impl From<ImportError> for ApiError {
+    fn from(e: ImportError) -> Self {
+        match e {
+            ImportError::UnsupportedFormat { message, .. } => ApiError::UnsupportedMediaType(message),
+            ImportError::Invalid(e) => ApiError::InvalidRoad(e),
+        }
+    }
+}
+
+impl ApiError {
+    /// Maps a JSON extractor rejection; `limit_bytes` is the configured body limit.
+    pub fn from_json_rejection(r: JsonRejection, limit_bytes: usize) -> Self {
+        match r {
+            JsonRejection::JsonDataError(e) => {
+                ApiError::InvalidInput(InputError::new("$", e.body_text().trim_start_matches("Failed to deserialize the JSON body into the target type: ")))
+            }
+            JsonRejection::JsonSyntaxError(e) => ApiError::MalformedJson(
+                e.body_text().trim_start_matches("Failed to parse the request body as JSON: ").to_string(),
+            ),
+            JsonRejection::MissingJsonContentType(_) => {
+                ApiError::UnsupportedMediaType("expected Content-Type: application/json".into())
+            }
+            JsonRejection::BytesRejection(b) => bytes_rejection(b.status(), b.body_text(), limit_bytes),
+            other => bytes_rejection(other.status(), other.body_text(), limit_bytes),
+        }
+    }
+
+    /// Maps a body-bytes extractor rejection; `limit_bytes` is the configured body limit.
+    pub fn from_bytes_rejection(r: BytesRejection, limit_bytes: usize) -> Self {
+        bytes_rejection(r.status(), r.body_text(), limit_bytes)
+    }
+}
+
+fn bytes_rejection(status: StatusCode, text: String, limit_bytes: usize) -> ApiError {
+    if status == StatusCode::PAYLOAD_TOO_LARGE {
+        ApiError::PayloadTooLarge { limit_bytes }
+    } else {
+        ApiError::MalformedJson(text)
+    }
+}
+
+/// The problem+json body.
+#[derive(Debug, Serialize)]
+struct Problem<'a> {
+    #[serde(rename = "type")]
+    type_: String,
+    title: &'a str,
+    status: u16,
+    detail: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    field: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    audit_id: Option<&'a str>,
+}
+
+/// The error as logged by the middleware: status and the full (internal) text.
+#[derive(Debug, Clone)]
+pub struct LoggedError {
+    /// Status sent.
+    pub status: StatusCode,
+    /// Full description, internals included.
+    pub message: String,
+}
+
+impl ApiError {
+    /// The HTTP status of this error.
+    pub fn status_code(&self) -> StatusCode {
+        match self {
+            ApiError::NotFound { .. } | ApiError::NoResults(_) => StatusCode::NOT_FOUND,
+            ApiError::InvalidRoad(_) | ApiError::InvalidInput(_) | ApiError::IdempotencyMismatch { .. } => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
+            ApiError::MalformedJson(_) => StatusCode::BAD_REQUEST,
+            ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::NotAcceptable(_) => StatusCode::NOT_ACCEPTABLE,
+            ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
+            ApiError::Conflict(_) => StatusCode::CONFLICT,
+            ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::QueueFull { .. } => StatusCode::TOO_MANY_REQUESTS,
+            ApiError::Unavailable(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+        }
+    }
+
+    /// The problem type slug (the `type` member is `/problems/<slug>`).
+    pub fn slug(&self) -> &'static str {
+        match self {
+            ApiError::NotFound { .. } => "not-found",
+            ApiError::NoResults(_) => "no-results",
+            ApiError::InvalidRoad(_) => "invalid-road",
+            ApiError::InvalidInput(_) => "invalid-request",
+            ApiError::MalformedJson(_) => "malformed-json",
+            ApiError::UnsupportedMediaType(_) => "unsupported-media-type",
+            ApiError::NotAcceptable(_) => "not-acceptable",
+            ApiError::PayloadTooLarge { .. } => "payload-too-large",
+            ApiError::Conflict(_) => "conflict",
+            ApiError::IdempotencyMismatch { .. } => "idempotency-key-reused",
+            ApiError::Unauthorized => "unauthorized",
+            ApiError::QueueFull { .. } => "queue-full",
+            ApiError::Unavailable(_) => "unavailable",
+            ApiError::Internal(_) => "internal",
+        }
+    }
+
+    fn title(&self) -> &'static str {
+        match self {
+            ApiError::NotFound { .. } => "Not found",
+            ApiError::NoResults(_) => "No results",
+            ApiError::InvalidRoad(_) => "Invalid road file",
+            ApiError::InvalidInput(_) => "Invalid request",
+            ApiError::MalformedJson(_) => "Malformed JSON",
+            ApiError::UnsupportedMediaType(_) => "Unsupported media type",
+            ApiError::NotAcceptable(_) => "Not acceptable",
+            ApiError::PayloadTooLarge { .. } => "Payload too large",
+            ApiError::Conflict(_) => "Conflict",
+            ApiError::IdempotencyMismatch { .. } => "Idempotency key reused",
+            ApiError::Unauthorized => "Unauthorized",
+            ApiError::QueueFull { .. } => "Queue full",
+            ApiError::Unavailable(_) => "Service unavailable",
+            ApiError::Internal(_) => "Internal server error",
+        }
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let status = self.status_code();
+        let (field, detail) = match &self {
+            ApiError::InvalidRoad(e) | ApiError::InvalidInput(e) => (Some(e.location.as_str()), self.to_string()),
+            ApiError::Unavailable(_) => (None, "a dependency of the service is unavailable; retry later".to_string()),
+            ApiError::Internal(_) => (None, "an internal error occurred; it has been logged".to_string()),
+            _ => (None, self.to_string()),
+        };
+        let audit_id = match &self {
+            ApiError::IdempotencyMismatch { audit_id, .. } => Some(audit_id.as_str()),
+            _ => None,
+        };
+        let problem = Problem {
+            type_: format!("/problems/{}", self.slug()),
+            title: self.title(),
+            status: status.as_u16(),
+            detail,
+            field,
+            audit_id,
+        };
+        let body = serde_json::to_vec(&problem).unwrap_or_else(|_| b"{}".to_vec());
+        let mut response = (status, body).into_response();
+        response
+            .headers_mut()
+            .insert(header::CONTENT_TYPE, HeaderValue::from_static("application/problem+json"));
+        match &self {
+            ApiError::Unauthorized => {
+                response.headers_mut().insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
+            }
+            ApiError::QueueFull { .. } => {
+                response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from_static("5"));
+            }
+            _ => {}
+        }
+        response.extensions_mut().insert(LoggedError { status, message: self.to_string() });
+        response
+    }
+}

@@ -1,0 +1,224 @@
+//! # The HTTP API (DESIGN §7)
+//!
+//! [`app`] builds the axum [`Router`] from [`routes`] — the ONE list of routes, also read by
+//! the test that keeps `openapi.yaml` in step. Around every route:
+//! - [`observe`]: a tracing span per request, metrics by route template and status, and the
+//!   single log line of an error (handlers never log their errors themselves);
+//! - [`auth`]: when an API key is configured, `Authorization: Bearer <key>` on every route
+//!   but `/healthz`, compared in constant time;
+//! - a body limit (default 64 MiB) turned into a 413 problem by the extractors.
+
+pub mod error;
+pub mod extract;
+pub mod metrics;
+
+mod audits;
+mod roads;
+mod system;
+mod vehicles;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use axum::extract::{DefaultBodyLimit, MatchedPath, Request, State};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{self, MethodRouter};
+use axum::Router;
+use sha2::{Digest, Sha256};
+use subtle::ConstantTimeEq;
+use tracing::Instrument as _;
+
+pub use error::ApiError;
+
+use crate::jobs::{Engine, JobRunner};
+use crate::store::Store;
+use metrics::Metrics;
+
+/// Default request-body limit, bytes (64 MiB).
+pub const DEFAULT_BODY_LIMIT_BYTES: usize = 64 * 1024 * 1024;
+/// Default maximum number of queued audits before `POST /v1/audits` answers 429.
+pub const DEFAULT_MAX_QUEUED: u32 = 1000;
+
+/// Service configuration the handlers read.
+#[derive(Debug, Clone)]
+pub struct ApiConfig {
+    /// When set, every route but `/healthz` needs `Authorization: Bearer <key>`. Default none.
+    pub api_key: Option<String>,
+    /// Queued audits allowed before new ones get 429. Default [`DEFAULT_MAX_QUEUED`].
+    pub max_queued: u32,
+    /// Largest request body, bytes. Default [`DEFAULT_BODY_LIMIT_BYTES`].
+    pub body_limit_bytes: usize,
+}
+
+impl Default for ApiConfig {
+    fn default() -> Self {
+        Self { api_key: None, max_queued: DEFAULT_MAX_QUEUED, body_limit_bytes: DEFAULT_BODY_LIMIT_BYTES }
+    }
+}
+
+/// What every handler shares.
+#[derive(Clone)]
+pub struct AppState {
+    /// The database.
+    pub store: Store,
+    /// The engine seam.
+    pub engine: Arc<dyn Engine>,
+    /// The worker pool (to wake it and to cancel running audits).
+    pub jobs: Arc<JobRunner>,
+    /// Metrics.
+    pub metrics: Arc<Metrics>,
+    /// Configuration.
+    pub config: Arc<ApiConfig>,
+}
+
+impl std::fmt::Debug for AppState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AppState").field("config", &self.config).finish_non_exhaustive()
+    }
+}
+
+impl AppState {
+    /// State over `store` and `engine`, with a fresh runner and metrics.
+    pub fn new(store: Store, engine: Arc<dyn Engine>, config: ApiConfig) -> Self {
+        let metrics = Arc::new(Metrics::default());
+        let jobs = Arc::new(JobRunner::new(store.clone(), engine.clone(), metrics.clone()));
+        Self { store, engine, jobs, metrics, config: Arc::new(config) }
+    }
+}
+
+/// One route: its path template, the HTTP methods it answers, and the handlers.
+pub struct Route {
+    /// Path template as in `openapi.yaml` (`/v1/roads/{road_id}`).
+    pub path: &'static str,
+    /// Lowercase methods (`get`, `post`, `delete`).
+    pub methods: Vec<&'static str>,
+    router: MethodRouter<AppState>,
+}
+
+impl Route {
+    fn new(path: &'static str) -> Self {
+        Self { path, methods: Vec::new(), router: MethodRouter::new() }
+    }
+    fn get<H, T>(mut self, h: H) -> Self
+    where
+        H: axum::handler::Handler<T, AppState>,
+        T: 'static,
+    {
+        self.methods.push("get");
+        self.router = self.router.get(h);
+        self
+    }
+    fn post<H, T>(mut self, h: H) -> Self
+    where
+        H: axum::handler::Handler<T, AppState>,
+        T: 'static,
+    {
+        self.methods.push("post");
+        self.router = self.router.post(h);
+        self
+    }
+    fn delete<H, T>(mut self, h: H) -> Self
+    where
+        H: axum::handler::Handler<T, AppState>,
+        T: 'static,
+    {
+        self.methods.push("delete");
+        self.router = self.router.delete(h);
+        self
+    }
+}
+
+/// Every route of the service (DESIGN §7), the single source for the router and the
+/// OpenAPI consistency test.
+pub fn routes() -> Vec<Route> {
+    vec![
+        Route::new("/healthz").get(system::healthz),
+        Route::new("/metrics").get(system::metrics),
+        Route::new("/openapi.yaml").get(system::openapi),
+        Route::new("/v1/roads").post(roads::create_road),
+        Route::new("/v1/roads/{road_id}").get(roads::get_road),
+        Route::new("/v1/roads/{road_id}/curves").get(roads::get_curves),
+        Route::new("/v1/roads/{road_id}/curves/{curve_no}/recommended-speeds").get(roads::recommended_speeds),
+        Route::new("/v1/audits").post(audits::create_audit),
+        Route::new("/v1/audits/{audit_id}").get(audits::get_audit).delete(audits::cancel_audit),
+        Route::new("/v1/audits/{audit_id}/report").get(audits::get_report),
+        Route::new("/v1/vehicles").get(vehicles::list_vehicles).post(vehicles::create_vehicle),
+    ]
+}
+
+/// The application router with all middleware, ready for `axum::serve` or `oneshot`.
+pub fn app(state: AppState) -> Router {
+    let mut router = Router::new();
+    for route in routes() {
+        router = router.route(route.path, route.router);
+    }
+    router
+        .fallback(routing::any(system::unknown_route))
+        .layer(middleware::from_fn_with_state(state.clone(), auth))
+        .layer(middleware::from_fn_with_state(state.clone(), observe))
+        .layer(DefaultBodyLimit::max(state.config.body_limit_bytes))
+        .with_state(state)
+}
+
+/// Request span, metrics, and the one log line per error.
+pub async fn observe(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let started = Instant::now();
+    let method = req.method().clone();
+    let route = req
+        .extensions()
+        .get::<MatchedPath>()
+        .map(|p| p.as_str().to_string())
+        .unwrap_or_else(|| "unmatched".to_string());
+    let span = tracing::info_span!("request", method = %method, route = %route, uri = %req.uri());
+    let response = next.run(req).instrument(span.clone()).await;
+    let status = response.status();
+    let elapsed = started.elapsed().as_secs_f64();
+    state.metrics.record_request(method.as_str(), &route, status.as_u16(), elapsed);
+    let _entered = span.enter();
+    match response.extensions().get::<error::LoggedError>() {
+        Some(e) if e.status.is_server_error() => {
+            tracing::error!(status = status.as_u16(), elapsed_ms = elapsed * 1e3, error = %e.message, "request failed")
+        }
+        Some(e) => {
+            tracing::info!(status = status.as_u16(), elapsed_ms = elapsed * 1e3, error = %e.message, "request rejected")
+        }
+        None => tracing::debug!(status = status.as_u16(), elapsed_ms = elapsed * 1e3, "request done"),
+    }
+    response
+}
+
+/// API-key check (when configured): `Authorization: Bearer <key>`, constant-time compare of
+/// the SHA-256 digests (so neither content nor length leaks through timing).
+pub async fn auth(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let Some(key) = state.config.api_key.as_deref() else {
+        return next.run(req).await;
+    };
+    if req.uri().path() == "/healthz" {
+        return next.run(req).await;
+    }
+    let given = req
+        .headers()
+        .get(axum::http::header::AUTHORIZATION)
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.strip_prefix("Bearer "))
+        .map(str::trim);
+    let ok = match given {
+        Some(given) => {
+            let a = Sha256::digest(given.as_bytes());
+            let b = Sha256::digest(key.as_bytes());
+            bool::from(a.as_slice().ct_eq(b.as_slice()))
+        }
+        None => false,
+    };
+    if ok {
+        next.run(req).await
+    } else {
+        ApiError::Unauthorized.into_response()
+    }
+}
+
+/// SHA-256 of bytes as lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    hex::encode(Sha256::digest(bytes))
+}

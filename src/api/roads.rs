@@ -1,0 +1,156 @@
+//! Road routes: upload, read, curves, recommended speeds from stored results.
+
+use axum::extract::{Path, Query, State};
+use axum::http::{header, HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::extract::{AppBytes, AppJson};
+use super::{sha256_hex, ApiError, AppState};
+use crate::store::{NewRoad, StoredRoad};
+
+/// The JSON shape of a stored road.
+#[derive(Debug, Serialize)]
+pub struct RoadBody {
+    id: String,
+    name: String,
+    length_m: f64,
+    format: String,
+    content_type: Option<String>,
+    sha256: String,
+    original_bytes: i64,
+    created_at: String,
+    warnings: Vec<String>,
+    curves: Vec<dvres::road::Curve>,
+}
+
+impl From<StoredRoad> for RoadBody {
+    fn from(r: StoredRoad) -> Self {
+        Self {
+            id: r.id,
+            name: r.name,
+            length_m: r.length_m,
+            format: r.format,
+            content_type: r.content_type,
+            sha256: r.sha256,
+            original_bytes: r.original_bytes,
+            created_at: r.created_at,
+            warnings: r.warnings,
+            curves: r.curves,
+        }
+    }
+}
+
+/// The media type of a Content-Type header without parameters, lowercased; `None` when
+/// absent or when it says nothing about the format (`application/octet-stream`), so that
+/// the importer sniffs the content.
+pub fn essence(headers: &HeaderMap) -> Option<String> {
+    let v = headers.get(header::CONTENT_TYPE)?.to_str().ok()?;
+    let essence = v.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+    if essence.is_empty() || essence == "application/octet-stream" {
+        None
+    } else {
+        Some(essence)
+    }
+}
+
+/// Imports (on a blocking thread: interpolation of long roads takes a while) and stores a
+/// road; nothing is stored when the import fails.
+pub async fn import_and_store(state: &AppState, bytes: Vec<u8>, content_type: Option<String>) -> Result<StoredRoad, ApiError> {
+    let engine = state.engine.clone();
+    let ct = content_type.clone();
+    let (bytes, imported) = tokio::task::spawn_blocking(move || {
+        let imported = engine.import_road(&bytes, ct.as_deref());
+        (bytes, imported)
+    })
+    .await
+    .map_err(|e| ApiError::Internal(format!("road import task: {e}")))?;
+    let imported = imported?;
+    let road = NewRoad {
+        id: uuid::Uuid::new_v4().to_string(),
+        name: imported.name,
+        length_m: imported.length_m,
+        format: imported.format,
+        content_type,
+        sha256: sha256_hex(&bytes),
+        original: bytes,
+        curves: imported.curves,
+        plan: imported.plan,
+        warnings: imported.warnings,
+    };
+    state.store.insert_road(&road).await?;
+    state
+        .store
+        .road(&road.id)
+        .await?
+        .ok_or_else(|| ApiError::Internal(format!("road {} vanished after insert", road.id)))
+}
+
+/// `POST /v1/roads`: body is a road file (native JSON or CSV, by Content-Type or sniffed).
+pub async fn create_road(State(state): State<AppState>, headers: HeaderMap, AppBytes(body): AppBytes) -> Result<Response, ApiError> {
+    let stored = import_and_store(&state, body.to_vec(), essence(&headers)).await?;
+    let location = format!("/v1/roads/{}", stored.id);
+    tracing::info!(road_id = %stored.id, curves = stored.curves.len(), "road stored");
+    Ok((StatusCode::CREATED, [(header::LOCATION, location)], AppJson(RoadBody::from(stored))).into_response())
+}
+
+async fn load_road(state: &AppState, road_id: &str) -> Result<StoredRoad, ApiError> {
+    state.store.road(road_id).await?.ok_or_else(|| ApiError::NotFound { what: "road", id: road_id.to_string() })
+}
+
+/// `GET /v1/roads/{road_id}`.
+pub async fn get_road(State(state): State<AppState>, Path(road_id): Path<String>) -> Result<AppJson<RoadBody>, ApiError> {
+    Ok(AppJson(RoadBody::from(load_road(&state, &road_id).await?)))
+}
+
+/// `GET /v1/roads/{road_id}/curves`.
+pub async fn get_curves(State(state): State<AppState>, Path(road_id): Path<String>) -> Result<AppJson<Value>, ApiError> {
+    let road = load_road(&state, &road_id).await?;
+    Ok(AppJson(serde_json::json!({ "road_id": road.id, "curves": road.curves })))
+}
+
+/// Filters of the recommended-speeds route.
+#[derive(Debug, Deserialize)]
+pub struct RecommendationFilter {
+    vehicle: Option<String>,
+    condition: Option<String>,
+}
+
+/// `GET /v1/roads/{road_id}/curves/{curve_no}/recommended-speeds?vehicle=&condition=`:
+/// from the latest succeeded audit's stored rows, no simulation.
+pub async fn recommended_speeds(
+    State(state): State<AppState>,
+    Path((road_id, curve_no)): Path<(String, String)>,
+    Query(filter): Query<RecommendationFilter>,
+) -> Result<AppJson<Value>, ApiError> {
+    let road = load_road(&state, &road_id).await?;
+    let curve_no: u32 = curve_no
+        .parse()
+        .ok()
+        .filter(|n| road.curves.iter().any(|c| c.curve_no == *n))
+        .ok_or_else(|| ApiError::NotFound { what: "curve", id: format!("{road_id}/curves/{curve_no}") })?;
+    let found = state
+        .store
+        .recommended_speeds(&road_id, curve_no, filter.vehicle.as_deref(), filter.condition.as_deref())
+        .await?;
+    let Some((audit_id, rows)) = found else {
+        return Err(ApiError::NoResults(format!("no audit of road {road_id} has finished yet; POST /v1/audits first")));
+    };
+    let mut recommendations = Vec::with_capacity(rows.len());
+    for row in rows {
+        let mut result: Value = serde_json::from_str(&row.result_json)
+            .map_err(|e| ApiError::Internal(format!("stored result of audit {audit_id}: {e}")))?;
+        // The full result minus the bulky run metrics; `at_posted_speed` stays in the report.
+        if let Some(obj) = result.as_object_mut() {
+            obj.remove("at_posted_speed");
+        }
+        recommendations.push(result);
+    }
+    Ok(AppJson(serde_json::json!({
+        "road_id": road_id,
+        "curve_no": curve_no,
+        "audit_id": audit_id,
+        "recommendations": recommendations,
+    })))
+}

@@ -1,0 +1,262 @@
+//! # Durable audit jobs: a worker pool over the SQLite queue
+//!
+//! `POST /v1/audits` only inserts a `queued` row; workers ([`JobRunner::run_workers`]) claim
+//! rows in FIFO order ([`crate::store::Store::claim_next`]), run the engine on a blocking
+//! thread (`spawn_blocking`; rayon inside the engine), flush progress to the database at most
+//! every [`JobRunner::progress_interval`], and store the report with its per-curve rows in
+//! one transaction. [`JobRunner::try_execute_next`] runs one job and is what tests call.
+//!
+//! Cancellation: `DELETE` marks the row `cancelled` first, then raises the job's
+//! `AtomicBool`; the engine checks it between runs, so work stops within a run's time
+//! (well under a second). Shutdown raises every flag too, but puts the rows back in the
+//! queue, so a stopped server resumes them at the next start — as does a killed one, via
+//! [`crate::store::Store::requeue_running`].
+
+mod engine;
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use tokio::sync::{watch, Notify};
+use tracing::Instrument as _;
+
+pub use engine::{AuditJob, Engine, ImportError, ImportedRoad, InputError, JobRequest, JobVehicle, RunError, VehicleSummary};
+
+use crate::api::metrics::Metrics;
+use crate::store::{AuditStatus, Store, StoreError};
+
+/// What one call of [`JobRunner::try_execute_next`] did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ExecutionOutcome {
+    /// Nothing was queued.
+    EmptyQueue,
+    /// The audit finished and its results are stored.
+    Succeeded(String),
+    /// The audit failed (message stored in the row).
+    Failed(String),
+    /// The audit was cancelled while running.
+    Cancelled(String),
+    /// The worker was shut down mid-run; the audit is queued again.
+    Requeued(String),
+}
+
+/// Runs queued audits.
+pub struct JobRunner {
+    store: Store,
+    engine: Arc<dyn Engine>,
+    metrics: Arc<Metrics>,
+    running: Mutex<HashMap<String, Arc<AtomicBool>>>,
+    shutting_down: AtomicBool,
+    wake: Notify,
+    /// Least time between two progress writes of one audit. Default 250 ms.
+    pub progress_interval: Duration,
+    /// How long an idle worker sleeps before looking at the queue again (it is also woken
+    /// at once by [`JobRunner::notify`]). Default 500 ms.
+    pub idle_poll: Duration,
+}
+
+impl std::fmt::Debug for JobRunner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("JobRunner").field("progress_interval", &self.progress_interval).finish_non_exhaustive()
+    }
+}
+
+impl JobRunner {
+    /// A runner over `store` using `engine`.
+    pub fn new(store: Store, engine: Arc<dyn Engine>, metrics: Arc<Metrics>) -> Self {
+        Self {
+            store,
+            engine,
+            metrics,
+            running: Mutex::new(HashMap::new()),
+            shutting_down: AtomicBool::new(false),
+            wake: Notify::new(),
+            progress_interval: Duration::from_millis(250),
+            idle_poll: Duration::from_millis(500),
+        }
+    }
+
+    /// Wakes an idle worker (a job was queued).
+    pub fn notify(&self) {
+        self.wake.notify_one();
+    }
+
+    /// Raises the cancel flag of an audit running in this process; `false` if it is not
+    /// running here.
+    pub fn signal_cancel(&self, audit_id: &str) -> bool {
+        let running = self.running.lock().unwrap_or_else(|p| p.into_inner());
+        match running.get(audit_id) {
+            Some(flag) => {
+                flag.store(true, Ordering::SeqCst);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Stops every running audit so that it is queued again (graceful shutdown).
+    pub fn begin_shutdown(&self) {
+        self.shutting_down.store(true, Ordering::SeqCst);
+        let running = self.running.lock().unwrap_or_else(|p| p.into_inner());
+        for flag in running.values() {
+            flag.store(true, Ordering::SeqCst);
+        }
+        self.wake.notify_waiters();
+    }
+
+    /// Claims the oldest queued audit and runs it to a final state (or back to the queue on
+    /// shutdown). Errors are database errors; engine errors become a `failed` audit.
+    pub async fn try_execute_next(&self) -> Result<ExecutionOutcome, StoreError> {
+        if self.shutting_down.load(Ordering::SeqCst) {
+            return Ok(ExecutionOutcome::EmptyQueue);
+        }
+        let Some(row) = self.store.claim_next().await? else {
+            return Ok(ExecutionOutcome::EmptyQueue);
+        };
+        let span = tracing::info_span!("audit", audit_id = %row.id, attempt = row.attempts);
+        self.execute(row).instrument(span).await
+    }
+
+    async fn execute(&self, row: crate::store::AuditRow) -> Result<ExecutionOutcome, StoreError> {
+        let id = row.id.clone();
+        let started = Instant::now();
+        tracing::info!(road_id = %row.road_id, "audit started");
+        let request: JobRequest = match serde_json::from_str(&row.request_json) {
+            Ok(r) => r,
+            Err(e) => {
+                tracing::error!(error = %e, "stored audit request unreadable");
+                self.store.finish_failure(&id, "the stored audit request could not be read").await?;
+                return Ok(ExecutionOutcome::Failed(id));
+            }
+        };
+        let Some((road_bytes, road_content_type)) = self.store.road_original(&row.road_id).await? else {
+            self.store.finish_failure(&id, "the audited road no longer exists").await?;
+            return Ok(ExecutionOutcome::Failed(id));
+        };
+        let job = AuditJob { audit_id: id.clone(), road_bytes, road_content_type, request };
+
+        let cancel = Arc::new(AtomicBool::new(false));
+        self.running.lock().unwrap_or_else(|p| p.into_inner()).insert(id.clone(), cancel.clone());
+        // The row may have been cancelled between the claim and the registration above.
+        if let Some(now) = self.store.audit(&id).await? {
+            if now.status != AuditStatus::Running {
+                cancel.store(true, Ordering::SeqCst);
+            }
+        }
+        if self.shutting_down.load(Ordering::SeqCst) {
+            cancel.store(true, Ordering::SeqCst);
+        }
+
+        let done = Arc::new(AtomicU64::new(0));
+        let total = Arc::new(AtomicU64::new(0));
+        let engine = self.engine.clone();
+        let (d, t, c) = (done.clone(), total.clone(), cancel.clone());
+        let span = tracing::Span::current();
+        let mut handle = tokio::task::spawn_blocking(move || {
+            let _guard = span.enter();
+            let progress = move |dn: u64, tt: u64| {
+                d.store(dn, Ordering::Relaxed);
+                t.store(tt, Ordering::Relaxed);
+            };
+            engine.run_audit(&job, &progress, &c)
+        });
+
+        let mut written = (u64::MAX, u64::MAX);
+        let mut tick = tokio::time::interval(self.progress_interval);
+        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+        let joined = loop {
+            tokio::select! {
+                res = &mut handle => break res,
+                _ = tick.tick() => {
+                    let now = (done.load(Ordering::Relaxed), total.load(Ordering::Relaxed));
+                    if now != written {
+                        self.store.update_progress(&id, now.0, now.1).await?;
+                        written = now;
+                    }
+                }
+            }
+        };
+        self.running.lock().unwrap_or_else(|p| p.into_inner()).remove(&id);
+        let runs = done.load(Ordering::Relaxed);
+        self.metrics.add_runs(runs);
+
+        let outcome = match joined {
+            Ok(Ok(report)) => {
+                self.store.update_progress(&id, runs, total.load(Ordering::Relaxed).max(runs)).await?;
+                if self.store.finish_success(&id, &row.road_id, &report).await? {
+                    tracing::info!(runs, elapsed_s = started.elapsed().as_secs_f64(), "audit succeeded");
+                    ExecutionOutcome::Succeeded(id)
+                } else {
+                    tracing::info!("audit finished after it was cancelled; results dropped");
+                    ExecutionOutcome::Cancelled(id)
+                }
+            }
+            Ok(Err(RunError::Cancelled)) => {
+                if self.shutting_down.load(Ordering::SeqCst) {
+                    self.store.requeue(&id).await?;
+                    tracing::info!("audit interrupted by shutdown; queued again");
+                    return Ok(ExecutionOutcome::Requeued(id));
+                }
+                // Usually already `cancelled` by DELETE; make sure it is final.
+                self.store.cancel(&id).await?;
+                tracing::info!(runs, "audit cancelled");
+                ExecutionOutcome::Cancelled(id)
+            }
+            Ok(Err(RunError::Failed(message))) => {
+                tracing::warn!(%message, "audit failed");
+                self.store.finish_failure(&id, &message).await?;
+                ExecutionOutcome::Failed(id)
+            }
+            Err(join_error) => {
+                // A panic in the engine: log the detail, store a safe message.
+                tracing::error!(error = %join_error, "audit task panicked");
+                self.store.finish_failure(&id, "internal error while simulating").await?;
+                ExecutionOutcome::Failed(id)
+            }
+        };
+        self.metrics.observe_audit_duration(started.elapsed().as_secs_f64());
+        Ok(outcome)
+    }
+
+    /// Runs `workers` worker loops until `shutdown` turns true; then raises every cancel
+    /// flag so running audits are queued again, and waits for the loops to end.
+    pub async fn run_workers(self: Arc<Self>, workers: usize, mut shutdown: watch::Receiver<bool>) {
+        let mut set = tokio::task::JoinSet::new();
+        for n in 0..workers.max(1) {
+            let runner = self.clone();
+            set.spawn(async move { runner.worker_loop(n).await });
+        }
+        while !*shutdown.borrow() {
+            if shutdown.changed().await.is_err() {
+                break;
+            }
+        }
+        self.begin_shutdown();
+        while set.join_next().await.is_some() {}
+    }
+
+    async fn worker_loop(&self, n: usize) {
+        tracing::debug!(worker = n, "worker started");
+        loop {
+            if self.shutting_down.load(Ordering::SeqCst) {
+                break;
+            }
+            match self.try_execute_next().await {
+                Ok(ExecutionOutcome::EmptyQueue) => {
+                    tokio::select! {
+                        _ = self.wake.notified() => {}
+                        _ = tokio::time::sleep(self.idle_poll) => {}
+                    }
+                }
+                Ok(_) => {}
+                Err(e) => {
+                    tracing::error!(worker = n, error = %e, "worker database error");
+                    tokio::time::sleep(self.idle_poll).await;
+                }
+            }
+        }
+        tracing::debug!(worker = n, "worker stopped");
+    }
+}

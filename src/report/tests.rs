@@ -1,0 +1,1 @@
+//! Renderer checks on a hand-built report.
