@@ -547,7 +547,7 @@ components:
             status: 404
             detail: road "nope" not found
     Unauthorized:
-      description: Missing or wrong `Authorization: Bearer <key>` (only when the server has an API key).
+      description: "Missing or wrong `Authorization: Bearer <key>` (only when the server has an API key)."
       content:
         application/problem+json:
           schema:

@@ -1,1 +1,110 @@
-fn main() {}
+//! Road model benchmarks: import + MQ interpolation + curve finding of a 100 km road sampled
+//! every 5 m (target < 2 s on one core), and the per-wheel `surface_at` evaluation (~100 ns).
+//!
+//! `cargo bench --bench road`
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dvres::road::{import, Surface};
+
+/// A 100 km road as native JSON: every 5 m a radius sample (tangents null, curves of
+/// 200–900 m with spirals, ±1 % survey noise), cross slope, grade, friction.
+fn hundred_km_json(roughness: &str) -> String {
+    let mut rng = 0x1234_5678_u64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut radius, mut cross, mut grade, mut fric) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut s = 0.0;
+    let mut sign = 1.0;
+    let length = 100_000.0;
+    while s < length {
+        // One tangent–spiral–arc–spiral unit, 600–1200 m long.
+        let tangent = 200.0 + 300.0 * next();
+        let r = 200.0 + 700.0 * next();
+        let (ls, la) = (60.0, 150.0 + 200.0 * next());
+        let unit_end = s + tangent + 2.0 * ls + la;
+        while s < unit_end.min(length + 1e-9) {
+            let u = s - (unit_end - tangent - 2.0 * ls - la);
+            let k = if u < tangent {
+                0.0
+            } else if u < tangent + ls {
+                (u - tangent) / ls / r
+            } else if u < tangent + ls + la {
+                1.0 / r
+            } else {
+                (tangent + 2.0 * ls + la - u) / ls / r
+            };
+            let noisy = k * (1.0 + 0.01 * (next() - 0.5));
+            if noisy.abs() < 1e-6 {
+                radius.push(format!("[{s:.1},null]"));
+            } else {
+                radius.push(format!("[{s:.1},{:.2}]", sign / noisy));
+            }
+            cross.push(format!("[{s:.1},{:.4}]", if k == 0.0 { -0.02 } else { sign * 0.06 * k * r }));
+            if (s as u64) % 20 == 0 {
+                grade.push(format!("[{s:.1},{:.4}]", 0.03 * (s / 1500.0).sin()));
+            }
+            if (s as u64) % 10 == 0 {
+                fric.push(format!("[{s:.1},{:.3}]", 0.7 + 0.05 * next()));
+            }
+            s += 5.0;
+        }
+        sign = -sign;
+    }
+    let last = format!("[{length:.1},0.0]");
+    grade.push(last.clone());
+    fric.push(format!("[{length:.1},0.7]"));
+    format!(
+        "{{\"name\":\"bench 100 km\",\"lane_width_m\":3.75,\"radius_m\":[{}],\"cross_slope\":[{}],\"grade\":[{}],\"friction_left\":[{}],\"friction_right\":[{}],\"roughness\":{roughness}}}",
+        radius.join(","),
+        cross.join(","),
+        grade.join(","),
+        fric.join(","),
+        fric.join(",")
+    )
+}
+
+fn bench_road(c: &mut Criterion) {
+    let smooth = hundred_km_json("null");
+    let rough = hundred_km_json("{\"iso8608_class\":\"B\",\"seed\":0}");
+    let road = import(smooth.as_bytes(), Some("application/json")).expect("bench road imports");
+    println!(
+        "100 km bench road: {} curves, {} bytes of JSON",
+        road.road.curves().len(),
+        smooth.len()
+    );
+    let mut g = c.benchmark_group("road");
+    g.sample_size(10);
+    g.bench_function("import_interpolate_segment_100km_5m_smooth", |b| {
+        b.iter(|| import(black_box(smooth.as_bytes()), Some("application/json")).map(|i| i.road.curves().len()))
+    });
+    g.bench_function("import_interpolate_segment_100km_5m_iso8608_B_with_iri", |b| {
+        b.iter(|| import(black_box(rough.as_bytes()), Some("application/json")).map(|i| i.road.curves().len()))
+    });
+    g.finish();
+
+    let r = &road.road;
+    let pts: Vec<(f64, f64, f64)> = (0..1000)
+        .map(|i| {
+            let s = 50_000.0 + 0.37 * i as f64;
+            let p = r.centerline(s);
+            let d = 0.8 * if i % 2 == 0 { 1.0 } else { -1.0 };
+            (p.x_m - d * p.heading_rad.sin(), p.y_m + d * p.heading_rad.cos(), s - 0.05)
+        })
+        .collect();
+    c.bench_function("surface_at_x1000", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(x, y, hint) in &pts {
+                acc += r.surface_at(black_box(x), black_box(y), hint).height_m;
+            }
+            acc
+        })
+    });
+}
+
+criterion_group!(benches, bench_road);
+criterion_main!(benches);

@@ -65,7 +65,10 @@ impl AuditBody {
             id: row.id,
             road_id: row.road_id,
             status: row.status,
-            progress: ProgressBody { done: row.done, total: row.total },
+            progress: ProgressBody {
+                done: row.done,
+                total: row.total,
+            },
             vehicles,
             conditions,
             attempts: row.attempts,
@@ -79,18 +82,37 @@ impl AuditBody {
 
 async fn resolve_vehicles(state: &AppState, ids: &[String]) -> Result<Vec<JobVehicle>, ApiError> {
     if ids.is_empty() {
-        return Err(ApiError::InvalidInput(InputError::new("$.vehicles", "expected at least one vehicle id")));
+        return Err(ApiError::InvalidInput(InputError::new(
+            "$.vehicles",
+            "expected at least one vehicle id",
+        )));
     }
-    let builtin: Vec<String> = state.engine.vehicle_classes().into_iter().map(|v| v.id).collect();
+    let builtin: Vec<String> = state
+        .engine
+        .vehicle_classes()
+        .into_iter()
+        .map(|v| v.id)
+        .collect();
     let mut out = Vec::with_capacity(ids.len());
     for (i, id) in ids.iter().enumerate() {
         if out.iter().any(|v: &JobVehicle| &v.id == id) {
-            return Err(ApiError::InvalidInput(InputError::new(format!("$.vehicles[{i}]"), format!("vehicle {id:?} listed twice"))));
+            return Err(ApiError::InvalidInput(InputError::new(
+                format!("$.vehicles[{i}]"),
+                format!("vehicle {id:?} listed twice"),
+            )));
         }
         if builtin.iter().any(|b| b == id) {
-            out.push(JobVehicle { id: id.clone(), params: None, tir_text: None });
+            out.push(JobVehicle {
+                id: id.clone(),
+                params: None,
+                tir_text: None,
+            });
         } else if let Some(custom) = state.store.vehicle(id).await? {
-            out.push(JobVehicle { id: id.clone(), params: Some(custom.params), tir_text: custom.tir_text });
+            out.push(JobVehicle {
+                id: id.clone(),
+                params: Some(custom.params),
+                tir_text: custom.tir_text,
+            });
         } else {
             return Err(ApiError::InvalidInput(InputError::new(
                 format!("$.vehicles[{i}]"),
@@ -115,7 +137,12 @@ pub async fn create_audit(
                 .ok()
                 .map(str::trim)
                 .filter(|k| !k.is_empty() && k.len() <= 255)
-                .ok_or_else(|| ApiError::InvalidInput(InputError::new("Idempotency-Key", "expected 1 to 255 visible ASCII characters")))?
+                .ok_or_else(|| {
+                    ApiError::InvalidInput(InputError::new(
+                        "Idempotency-Key",
+                        "expected 1 to 255 visible ASCII characters",
+                    ))
+                })?
                 .to_string(),
         ),
         None => None,
@@ -128,86 +155,160 @@ pub async fn create_audit(
     }
     let body: AuditRequestBody = serde_json::from_value(raw)
         .map_err(|e| ApiError::InvalidInput(InputError::new("$", e.to_string())))?;
-    let vehicles = body.vehicles.clone().unwrap_or_else(|| state.engine.default_vehicles());
+    let vehicles = body
+        .vehicles
+        .clone()
+        .unwrap_or_else(|| state.engine.default_vehicles());
     let vehicles = resolve_vehicles(&state, &vehicles).await?;
-    let conditions = body.conditions.clone().unwrap_or_else(|| state.engine.default_conditions());
+    let conditions = body
+        .conditions
+        .clone()
+        .unwrap_or_else(|| state.engine.default_conditions());
     if conditions.is_empty() {
-        return Err(ApiError::InvalidInput(InputError::new("$.conditions", "expected at least one condition")));
+        return Err(ApiError::InvalidInput(InputError::new(
+            "$.conditions",
+            "expected at least one condition",
+        )));
     }
-    let options = body.options.clone().unwrap_or_else(|| Value::Object(Default::default()));
-    state.engine.check_plan(&conditions, &options).map_err(ApiError::InvalidInput)?;
+    let options = body
+        .options
+        .clone()
+        .unwrap_or_else(|| Value::Object(Default::default()));
+    state
+        .engine
+        .check_plan(&conditions, &options)
+        .map_err(ApiError::InvalidInput)?;
 
     let road_id = match (&body.road_id, &body.road) {
         (Some(_), Some(_)) => {
-            return Err(ApiError::InvalidInput(InputError::new("$", "expected exactly one of road_id and road, found both")))
+            return Err(ApiError::InvalidInput(InputError::new(
+                "$",
+                "expected exactly one of road_id and road, found both",
+            )))
         }
-        (None, None) => return Err(ApiError::InvalidInput(InputError::new("$", "expected one of road_id and road"))),
+        (None, None) => {
+            return Err(ApiError::InvalidInput(InputError::new(
+                "$",
+                "expected one of road_id and road",
+            )))
+        }
         (Some(id), None) => match state.store.road(id).await? {
             Some(r) => r.id,
-            None => return Err(ApiError::InvalidInput(InputError::new("$.road_id", format!("no stored road {id:?}")))),
+            None => {
+                return Err(ApiError::InvalidInput(InputError::new(
+                    "$.road_id",
+                    format!("no stored road {id:?}"),
+                )))
+            }
         },
         (None, Some(road)) => {
             let bytes = serde_json::to_vec(road).map_err(|e| ApiError::Internal(e.to_string()))?;
-            let stored = import_and_store(&state, bytes, Some("application/json".into())).await.map_err(|e| match e {
-                ApiError::InvalidRoad(mut ie) => {
-                    ie.location = ie.location.replacen('$', "$.road", 1);
-                    ApiError::InvalidRoad(ie)
-                }
-                other => other,
-            })?;
+            let stored = import_and_store(&state, bytes, Some("application/json".into()))
+                .await
+                .map_err(|e| match e {
+                    ApiError::InvalidRoad(mut ie) => {
+                        ie.location = ie.location.replacen('$', "$.road", 1);
+                        ApiError::InvalidRoad(ie)
+                    }
+                    other => other,
+                })?;
             stored.id
         }
     };
-    let request = JobRequest { vehicles, conditions, options };
+    let request = JobRequest {
+        vehicles,
+        conditions,
+        options,
+    };
     let new = NewAudit {
         id: uuid::Uuid::new_v4().to_string(),
         road_id,
-        request_json: serde_json::to_string(&request).map_err(|e| ApiError::Internal(e.to_string()))?,
+        request_json: serde_json::to_string(&request)
+            .map_err(|e| ApiError::Internal(e.to_string()))?,
         request_sha256: request_sha256.clone(),
         idempotency_key: key.clone(),
     };
-    match state.store.create_audit(&new, state.config.max_queued).await? {
+    match state
+        .store
+        .create_audit(&new, state.config.max_queued)
+        .await?
+    {
         CreateOutcome::Created(row) => {
             state.jobs.notify();
             tracing::info!(audit_id = %row.id, "audit queued");
             Ok(accepted(row))
         }
         CreateOutcome::Existing(row) => Ok(accepted(row)),
-        CreateOutcome::KeyConflict(row) => Err(ApiError::IdempotencyMismatch { key: key.unwrap_or_default(), audit_id: row.id }),
-        CreateOutcome::QueueFull => Err(ApiError::QueueFull { max_queued: state.config.max_queued }),
+        CreateOutcome::KeyConflict(row) => Err(ApiError::IdempotencyMismatch {
+            key: key.unwrap_or_default(),
+            audit_id: row.id,
+        }),
+        CreateOutcome::QueueFull => Err(ApiError::QueueFull {
+            max_queued: state.config.max_queued,
+        }),
     }
 }
 
-fn idempotent_answer(existing: AuditRow, key: &str, request_sha256: &str) -> Result<Response, ApiError> {
+fn idempotent_answer(
+    existing: AuditRow,
+    key: &str,
+    request_sha256: &str,
+) -> Result<Response, ApiError> {
     if existing.request_sha256 == request_sha256 {
         Ok(accepted(existing))
     } else {
-        Err(ApiError::IdempotencyMismatch { key: key.to_string(), audit_id: existing.id })
+        Err(ApiError::IdempotencyMismatch {
+            key: key.to_string(),
+            audit_id: existing.id,
+        })
     }
 }
 
 fn accepted(row: AuditRow) -> Response {
     let location = format!("/v1/audits/{}", row.id);
-    (StatusCode::ACCEPTED, [(header::LOCATION, location)], AppJson(AuditBody::from_row(row))).into_response()
+    (
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, location)],
+        AppJson(AuditBody::from_row(row)),
+    )
+        .into_response()
 }
 
 async fn load_audit(state: &AppState, audit_id: &str) -> Result<AuditRow, ApiError> {
-    state.store.audit(audit_id).await?.ok_or_else(|| ApiError::NotFound { what: "audit", id: audit_id.to_string() })
+    state
+        .store
+        .audit(audit_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound {
+            what: "audit",
+            id: audit_id.to_string(),
+        })
 }
 
 /// `GET /v1/audits/{audit_id}`.
-pub async fn get_audit(State(state): State<AppState>, Path(audit_id): Path<String>) -> Result<AppJson<AuditBody>, ApiError> {
-    Ok(AppJson(AuditBody::from_row(load_audit(&state, &audit_id).await?)))
+pub async fn get_audit(
+    State(state): State<AppState>,
+    Path(audit_id): Path<String>,
+) -> Result<AppJson<AuditBody>, ApiError> {
+    Ok(AppJson(AuditBody::from_row(
+        load_audit(&state, &audit_id).await?,
+    )))
 }
 
 /// `DELETE /v1/audits/{audit_id}`: cancels a queued or running audit (a finished one is
 /// left as it is); answers the audit as it now stands.
-pub async fn cancel_audit(State(state): State<AppState>, Path(audit_id): Path<String>) -> Result<AppJson<AuditBody>, ApiError> {
+pub async fn cancel_audit(
+    State(state): State<AppState>,
+    Path(audit_id): Path<String>,
+) -> Result<AppJson<AuditBody>, ApiError> {
     let row = state
         .store
         .cancel(&audit_id)
         .await?
-        .ok_or_else(|| ApiError::NotFound { what: "audit", id: audit_id.clone() })?;
+        .ok_or_else(|| ApiError::NotFound {
+            what: "audit",
+            id: audit_id.clone(),
+        })?;
     if row.status == AuditStatus::Cancelled {
         state.jobs.signal_cancel(&audit_id);
     }
@@ -223,14 +324,24 @@ pub struct ReportQuery {
 /// Picks the report format from `?format=` or the `Accept` header (JSON when absent or `*/*`).
 pub fn negotiate(headers: &HeaderMap, query: Option<&str>) -> Result<ReportFormat, ApiError> {
     if let Some(f) = query {
-        return f.parse::<ReportFormat>().map_err(|e| ApiError::InvalidInput(InputError::new("format", e.to_string())));
+        return f
+            .parse::<ReportFormat>()
+            .map_err(|e| ApiError::InvalidInput(InputError::new("format", e.to_string())));
     }
-    let accept = headers.get(header::ACCEPT).and_then(|v| v.to_str().ok()).unwrap_or("");
+    let accept = headers
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("");
     if accept.trim().is_empty() {
         return Ok(ReportFormat::Json);
     }
     for part in accept.split(',') {
-        let media = part.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+        let media = part
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
         let format = match media.as_str() {
             "application/json" | "*/*" | "application/*" => Some(ReportFormat::Json),
             "text/csv" | "text/*" => Some(ReportFormat::Csv),
@@ -264,20 +375,24 @@ pub async fn get_report(
                 row.error.unwrap_or_else(|| "no detail".into())
             )))
         }
-        other => return Err(ApiError::Conflict(format!("audit {audit_id} is {}; no report", other.as_str()))),
+        other => {
+            return Err(ApiError::Conflict(format!(
+                "audit {audit_id} is {}; no report",
+                other.as_str()
+            )))
+        }
     }
     let json = state
         .store
         .audit_report_json(&audit_id)
         .await?
         .ok_or_else(|| ApiError::Internal(format!("succeeded audit {audit_id} has no report")))?;
-    let report: dvres::audit::report::AuditReport =
-        serde_json::from_str(&json).map_err(|e| ApiError::Internal(format!("stored report {audit_id}: {e}")))?;
-    let road = state
-        .store
-        .road(&row.road_id)
-        .await?
-        .ok_or_else(|| ApiError::Internal(format!("road {} of audit {audit_id} missing", row.road_id)))?;
-    let text = report::render_with_plan(&report, &road.plan, format).map_err(|e| ApiError::Internal(e.to_string()))?;
+    let report: dvres::audit::report::AuditReport = serde_json::from_str(&json)
+        .map_err(|e| ApiError::Internal(format!("stored report {audit_id}: {e}")))?;
+    let road = state.store.road(&row.road_id).await?.ok_or_else(|| {
+        ApiError::Internal(format!("road {} of audit {audit_id} missing", row.road_id))
+    })?;
+    let text = report::render_with_plan(&report, &road.plan, format)
+        .map_err(|e| ApiError::Internal(e.to_string()))?;
     Ok(([(header::CONTENT_TYPE, format.content_type())], text).into_response())
 }

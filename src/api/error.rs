@@ -60,6 +60,9 @@ pub enum ApiError {
         /// The audit it belongs to.
         audit_id: String,
     },
+    /// The route exists but not with this method (405).
+    #[error("method {0} not allowed on this route")]
+    MethodNotAllowed(String),
     /// Missing or wrong API key (401).
     #[error("missing or invalid API key")]
     Unauthorized,
@@ -89,7 +92,9 @@ impl From<StoreError> for ApiError {
 impl From<ImportError> for ApiError {
     fn from(e: ImportError) -> Self {
         match e {
-            ImportError::UnsupportedFormat { message, .. } => ApiError::UnsupportedMediaType(message),
+            ImportError::UnsupportedFormat { message, .. } => {
+                ApiError::UnsupportedMediaType(message)
+            }
             ImportError::Invalid(e) => ApiError::InvalidRoad(e),
         }
     }
@@ -99,16 +104,23 @@ impl ApiError {
     /// Maps a JSON extractor rejection; `limit_bytes` is the configured body limit.
     pub fn from_json_rejection(r: JsonRejection, limit_bytes: usize) -> Self {
         match r {
-            JsonRejection::JsonDataError(e) => {
-                ApiError::InvalidInput(InputError::new("$", e.body_text().trim_start_matches("Failed to deserialize the JSON body into the target type: ")))
-            }
+            JsonRejection::JsonDataError(e) => ApiError::InvalidInput(InputError::new(
+                "$",
+                e.body_text().trim_start_matches(
+                    "Failed to deserialize the JSON body into the target type: ",
+                ),
+            )),
             JsonRejection::JsonSyntaxError(e) => ApiError::MalformedJson(
-                e.body_text().trim_start_matches("Failed to parse the request body as JSON: ").to_string(),
+                e.body_text()
+                    .trim_start_matches("Failed to parse the request body as JSON: ")
+                    .to_string(),
             ),
             JsonRejection::MissingJsonContentType(_) => {
                 ApiError::UnsupportedMediaType("expected Content-Type: application/json".into())
             }
-            JsonRejection::BytesRejection(b) => bytes_rejection(b.status(), b.body_text(), limit_bytes),
+            JsonRejection::BytesRejection(b) => {
+                bytes_rejection(b.status(), b.body_text(), limit_bytes)
+            }
             other => bytes_rejection(other.status(), other.body_text(), limit_bytes),
         }
     }
@@ -155,15 +167,16 @@ impl ApiError {
     pub fn status_code(&self) -> StatusCode {
         match self {
             ApiError::NotFound { .. } | ApiError::NoResults(_) => StatusCode::NOT_FOUND,
-            ApiError::InvalidRoad(_) | ApiError::InvalidInput(_) | ApiError::IdempotencyMismatch { .. } => {
-                StatusCode::UNPROCESSABLE_ENTITY
-            }
+            ApiError::InvalidRoad(_)
+            | ApiError::InvalidInput(_)
+            | ApiError::IdempotencyMismatch { .. } => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::MalformedJson(_) => StatusCode::BAD_REQUEST,
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::NotAcceptable(_) => StatusCode::NOT_ACCEPTABLE,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::Conflict(_) => StatusCode::CONFLICT,
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::MethodNotAllowed(_) => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::QueueFull { .. } => StatusCode::TOO_MANY_REQUESTS,
             ApiError::Unavailable(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
@@ -184,6 +197,7 @@ impl ApiError {
             ApiError::Conflict(_) => "conflict",
             ApiError::IdempotencyMismatch { .. } => "idempotency-key-reused",
             ApiError::Unauthorized => "unauthorized",
+            ApiError::MethodNotAllowed(_) => "method-not-allowed",
             ApiError::QueueFull { .. } => "queue-full",
             ApiError::Unavailable(_) => "unavailable",
             ApiError::Internal(_) => "internal",
@@ -203,6 +217,7 @@ impl ApiError {
             ApiError::Conflict(_) => "Conflict",
             ApiError::IdempotencyMismatch { .. } => "Idempotency key reused",
             ApiError::Unauthorized => "Unauthorized",
+            ApiError::MethodNotAllowed(_) => "Method not allowed",
             ApiError::QueueFull { .. } => "Queue full",
             ApiError::Unavailable(_) => "Service unavailable",
             ApiError::Internal(_) => "Internal server error",
@@ -214,9 +229,17 @@ impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let status = self.status_code();
         let (field, detail) = match &self {
-            ApiError::InvalidRoad(e) | ApiError::InvalidInput(e) => (Some(e.location.as_str()), self.to_string()),
-            ApiError::Unavailable(_) => (None, "a dependency of the service is unavailable; retry later".to_string()),
-            ApiError::Internal(_) => (None, "an internal error occurred; it has been logged".to_string()),
+            ApiError::InvalidRoad(e) | ApiError::InvalidInput(e) => {
+                (Some(e.location.as_str()), self.to_string())
+            }
+            ApiError::Unavailable(_) => (
+                None,
+                "a dependency of the service is unavailable; retry later".to_string(),
+            ),
+            ApiError::Internal(_) => (
+                None,
+                "an internal error occurred; it has been logged".to_string(),
+            ),
             _ => (None, self.to_string()),
         };
         let audit_id = match &self {
@@ -233,19 +256,84 @@ impl IntoResponse for ApiError {
         };
         let body = serde_json::to_vec(&problem).unwrap_or_else(|_| b"{}".to_vec());
         let mut response = (status, body).into_response();
-        response
-            .headers_mut()
-            .insert(header::CONTENT_TYPE, HeaderValue::from_static("application/problem+json"));
+        response.headers_mut().insert(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/problem+json"),
+        );
         match &self {
             ApiError::Unauthorized => {
-                response.headers_mut().insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
+                response
+                    .headers_mut()
+                    .insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
             }
             ApiError::QueueFull { .. } => {
-                response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from_static("5"));
+                response
+                    .headers_mut()
+                    .insert(header::RETRY_AFTER, HeaderValue::from_static("5"));
             }
             _ => {}
         }
-        response.extensions_mut().insert(LoggedError { status, message: self.to_string() });
+        response.extensions_mut().insert(LoggedError {
+            status,
+            message: self.to_string(),
+        });
         response
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    async fn body_of(e: ApiError) -> (StatusCode, String, serde_json::Value) {
+        let r = e.into_response();
+        let status = r.status();
+        let ct = r.headers()[header::CONTENT_TYPE]
+            .to_str()
+            .unwrap_or("")
+            .to_string();
+        let bytes = axum::body::to_bytes(r.into_body(), 1 << 20)
+            .await
+            .unwrap_or_default();
+        (
+            status,
+            ct,
+            serde_json::from_slice(&bytes).unwrap_or_default(),
+        )
+    }
+
+    #[tokio::test]
+    async fn an_internal_error_body_says_nothing_of_its_cause() {
+        let (status, ct, body) = body_of(ApiError::Internal(
+            "sqlite: disk I/O error at /var/db".into(),
+        ))
+        .await;
+        assert_eq!(status, StatusCode::INTERNAL_SERVER_ERROR);
+        assert_eq!(ct, "application/problem+json");
+        let text = body.to_string();
+        assert!(
+            !text.contains("sqlite") && !text.contains("/var/db"),
+            "{text}"
+        );
+        assert_eq!(body["type"], "/problems/internal");
+        assert_eq!(body["status"], 500);
+    }
+
+    #[tokio::test]
+    async fn an_invalid_road_names_its_field() {
+        let e = ApiError::InvalidRoad(InputError::new(
+            "$.grade[1][1]",
+            "expected a number, found \"x\"",
+        ));
+        let (status, _, body) = body_of(e).await;
+        assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY);
+        assert_eq!(body["field"], "$.grade[1][1]");
+        assert!(body["detail"]
+            .as_str()
+            .unwrap_or("")
+            .contains("$.grade[1][1]"));
+        for k in ["type", "title", "status", "detail"] {
+            assert!(body.get(k).is_some(), "{k}");
+        }
     }
 }

@@ -21,7 +21,10 @@ where
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         match axum::Json::<T>::from_request(req, state).await {
             Ok(axum::Json(v)) => Ok(AppJson(v)),
-            Err(rejection) => Err(ApiError::from_json_rejection(rejection, state.config.body_limit_bytes)),
+            Err(rejection) => Err(ApiError::from_json_rejection(
+                rejection,
+                state.config.body_limit_bytes,
+            )),
         }
     }
 }
@@ -42,7 +45,10 @@ impl FromRequest<AppState> for AppBytes {
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         match bytes::Bytes::from_request(req, state).await {
             Ok(b) => Ok(AppBytes(b)),
-            Err(rejection) => Err(ApiError::from_bytes_rejection(rejection, state.config.body_limit_bytes)),
+            Err(rejection) => Err(ApiError::from_bytes_rejection(
+                rejection,
+                state.config.body_limit_bytes,
+            )),
         }
     }
 }

@@ -41,8 +41,16 @@ impl Histogram {
             let c = self.counts.get(i).copied().unwrap_or(0);
             let _ = writeln!(out, "{name}_bucket{{{labels}{sep}le=\"{b}\"}} {c}");
         }
-        let _ = writeln!(out, "{name}_bucket{{{labels}{sep}le=\"+Inf\"}} {}", self.count);
-        let braces = if labels.is_empty() { String::new() } else { format!("{{{labels}}}") };
+        let _ = writeln!(
+            out,
+            "{name}_bucket{{{labels}{sep}le=\"+Inf\"}} {}",
+            self.count
+        );
+        let braces = if labels.is_empty() {
+            String::new()
+        } else {
+            format!("{{{labels}}}")
+        };
         let _ = writeln!(out, "{name}_sum{braces} {}", self.sum);
         let _ = writeln!(out, "{name}_count{braces} {}", self.count);
     }
@@ -61,10 +69,16 @@ impl Metrics {
     /// Counts one answered request (route template like `/v1/audits/{audit_id}`).
     pub fn record_request(&self, method: &str, route: &str, status: u16, seconds: f64) {
         let mut m = self.requests.lock().unwrap_or_else(|p| p.into_inner());
-        *m.entry((method.to_string(), route.to_string(), status)).or_insert(0) += 1;
+        *m.entry((method.to_string(), route.to_string(), status))
+            .or_insert(0) += 1;
         drop(m);
-        let mut h = self.request_duration.lock().unwrap_or_else(|p| p.into_inner());
-        h.entry(route.to_string()).or_default().observe(&REQUEST_BUCKETS_S, seconds);
+        let mut h = self
+            .request_duration
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
+        h.entry(route.to_string())
+            .or_default()
+            .observe(&REQUEST_BUCKETS_S, seconds);
     }
 
     /// Adds closed-loop runs simulated.
@@ -79,7 +93,10 @@ impl Metrics {
 
     /// Observes the wall time of one audit execution, s.
     pub fn observe_audit_duration(&self, seconds: f64) {
-        self.audit_duration.lock().unwrap_or_else(|p| p.into_inner()).observe(&AUDIT_BUCKETS_S, seconds);
+        self.audit_duration
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .observe(&AUDIT_BUCKETS_S, seconds);
     }
 
     /// Renders the Prometheus text exposition format (version 0.0.4).
@@ -87,16 +104,33 @@ impl Metrics {
         let mut out = String::new();
         out.push_str("# HELP roadaudit_http_requests_total HTTP requests answered, by method, route and status.\n");
         out.push_str("# TYPE roadaudit_http_requests_total counter\n");
-        for ((method, route, status), n) in self.requests.lock().unwrap_or_else(|p| p.into_inner()).iter() {
+        for ((method, route, status), n) in self
+            .requests
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter()
+        {
             let _ = writeln!(
                 out,
                 "roadaudit_http_requests_total{{method=\"{method}\",route=\"{route}\",status=\"{status}\"}} {n}"
             );
         }
-        out.push_str("# HELP roadaudit_http_request_duration_seconds HTTP request latency, by route.\n");
+        out.push_str(
+            "# HELP roadaudit_http_request_duration_seconds HTTP request latency, by route.\n",
+        );
         out.push_str("# TYPE roadaudit_http_request_duration_seconds histogram\n");
-        for (route, h) in self.request_duration.lock().unwrap_or_else(|p| p.into_inner()).iter() {
-            h.write(&mut out, "roadaudit_http_request_duration_seconds", &format!("route=\"{route}\""), &REQUEST_BUCKETS_S);
+        for (route, h) in self
+            .request_duration
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .iter()
+        {
+            h.write(
+                &mut out,
+                "roadaudit_http_request_duration_seconds",
+                &format!("route=\"{route}\""),
+                &REQUEST_BUCKETS_S,
+            );
         }
         out.push_str("# HELP roadaudit_audits Audits in the database, by state.\n");
         out.push_str("# TYPE roadaudit_audits gauge\n");
@@ -105,15 +139,22 @@ impl Metrics {
         }
         out.push_str("# HELP roadaudit_runs_simulated_total Closed-loop simulation runs completed by this process.\n");
         out.push_str("# TYPE roadaudit_runs_simulated_total counter\n");
-        let _ = writeln!(out, "roadaudit_runs_simulated_total {}", self.runs_simulated());
+        let _ = writeln!(
+            out,
+            "roadaudit_runs_simulated_total {}",
+            self.runs_simulated()
+        );
         out.push_str("# HELP roadaudit_audit_run_duration_seconds Wall time of one audit execution (all its runs).\n");
         out.push_str("# TYPE roadaudit_audit_run_duration_seconds histogram\n");
-        self.audit_duration.lock().unwrap_or_else(|p| p.into_inner()).write(
-            &mut out,
-            "roadaudit_audit_run_duration_seconds",
-            "",
-            &AUDIT_BUCKETS_S,
-        );
+        self.audit_duration
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .write(
+                &mut out,
+                "roadaudit_audit_run_duration_seconds",
+                "",
+                &AUDIT_BUCKETS_S,
+            );
         out
     }
 }
@@ -128,10 +169,22 @@ mod tests {
         m.observe_audit_duration(0.3);
         m.observe_audit_duration(7.0);
         let text = m.render(&[(AuditStatus::Queued, 2)]);
-        assert!(text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"0.5\"} 1"), "{text}");
-        assert!(text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"10\"} 2"), "{text}");
-        assert!(text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"+Inf\"} 2"), "{text}");
-        assert!(text.contains("roadaudit_audits{state=\"queued\"} 2"), "{text}");
+        assert!(
+            text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"0.5\"} 1"),
+            "{text}"
+        );
+        assert!(
+            text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"10\"} 2"),
+            "{text}"
+        );
+        assert!(
+            text.contains("roadaudit_audit_run_duration_seconds_bucket{le=\"+Inf\"} 2"),
+            "{text}"
+        );
+        assert!(
+            text.contains("roadaudit_audits{state=\"queued\"} 2"),
+            "{text}"
+        );
     }
 
     #[test]
@@ -141,7 +194,9 @@ mod tests {
         m.record_request("GET", "/healthz", 200, 0.002);
         m.record_request("GET", "/v1/roads/{road_id}", 404, 0.002);
         let text = m.render(&[]);
-        assert!(text.contains("roadaudit_http_requests_total{method=\"GET\",route=\"/healthz\",status=\"200\"} 2"));
+        assert!(text.contains(
+            "roadaudit_http_requests_total{method=\"GET\",route=\"/healthz\",status=\"200\"} 2"
+        ));
         assert!(text.contains("route=\"/v1/roads/{road_id}\",status=\"404\"} 1"));
     }
 }

@@ -53,7 +53,11 @@ pub struct ApiConfig {
 
 impl Default for ApiConfig {
     fn default() -> Self {
-        Self { api_key: None, max_queued: DEFAULT_MAX_QUEUED, body_limit_bytes: DEFAULT_BODY_LIMIT_BYTES }
+        Self {
+            api_key: None,
+            max_queued: DEFAULT_MAX_QUEUED,
+            body_limit_bytes: DEFAULT_BODY_LIMIT_BYTES,
+        }
     }
 }
 
@@ -74,7 +78,9 @@ pub struct AppState {
 
 impl std::fmt::Debug for AppState {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("AppState").field("config", &self.config).finish_non_exhaustive()
+        f.debug_struct("AppState")
+            .field("config", &self.config)
+            .finish_non_exhaustive()
     }
 }
 
@@ -82,8 +88,18 @@ impl AppState {
     /// State over `store` and `engine`, with a fresh runner and metrics.
     pub fn new(store: Store, engine: Arc<dyn Engine>, config: ApiConfig) -> Self {
         let metrics = Arc::new(Metrics::default());
-        let jobs = Arc::new(JobRunner::new(store.clone(), engine.clone(), metrics.clone()));
-        Self { store, engine, jobs, metrics, config: Arc::new(config) }
+        let jobs = Arc::new(JobRunner::new(
+            store.clone(),
+            engine.clone(),
+            metrics.clone(),
+        ));
+        Self {
+            store,
+            engine,
+            jobs,
+            metrics,
+            config: Arc::new(config),
+        }
     }
 }
 
@@ -98,7 +114,11 @@ pub struct Route {
 
 impl Route {
     fn new(path: &'static str) -> Self {
-        Self { path, methods: Vec::new(), router: MethodRouter::new() }
+        Self {
+            path,
+            methods: Vec::new(),
+            router: MethodRouter::new(),
+        }
     }
     fn get<H, T>(mut self, h: H) -> Self
     where
@@ -139,11 +159,16 @@ pub fn routes() -> Vec<Route> {
         Route::new("/v1/roads").post(roads::create_road),
         Route::new("/v1/roads/{road_id}").get(roads::get_road),
         Route::new("/v1/roads/{road_id}/curves").get(roads::get_curves),
-        Route::new("/v1/roads/{road_id}/curves/{curve_no}/recommended-speeds").get(roads::recommended_speeds),
+        Route::new("/v1/roads/{road_id}/curves/{curve_no}/recommended-speeds")
+            .get(roads::recommended_speeds),
         Route::new("/v1/audits").post(audits::create_audit),
-        Route::new("/v1/audits/{audit_id}").get(audits::get_audit).delete(audits::cancel_audit),
+        Route::new("/v1/audits/{audit_id}")
+            .get(audits::get_audit)
+            .delete(audits::cancel_audit),
         Route::new("/v1/audits/{audit_id}/report").get(audits::get_report),
-        Route::new("/v1/vehicles").get(vehicles::list_vehicles).post(vehicles::create_vehicle),
+        Route::new("/v1/vehicles")
+            .get(vehicles::list_vehicles)
+            .post(vehicles::create_vehicle),
     ]
 }
 
@@ -155,6 +180,7 @@ pub fn app(state: AppState) -> Router {
     }
     router
         .fallback(routing::any(system::unknown_route))
+        .method_not_allowed_fallback(system::method_not_allowed)
         .layer(middleware::from_fn_with_state(state.clone(), auth))
         .layer(middleware::from_fn_with_state(state.clone(), observe))
         .layer(DefaultBodyLimit::max(state.config.body_limit_bytes))
@@ -174,7 +200,9 @@ pub async fn observe(State(state): State<AppState>, req: Request, next: Next) ->
     let response = next.run(req).instrument(span.clone()).await;
     let status = response.status();
     let elapsed = started.elapsed().as_secs_f64();
-    state.metrics.record_request(method.as_str(), &route, status.as_u16(), elapsed);
+    state
+        .metrics
+        .record_request(method.as_str(), &route, status.as_u16(), elapsed);
     let _entered = span.enter();
     match response.extensions().get::<error::LoggedError>() {
         Some(e) if e.status.is_server_error() => {
@@ -183,7 +211,11 @@ pub async fn observe(State(state): State<AppState>, req: Request, next: Next) ->
         Some(e) => {
             tracing::info!(status = status.as_u16(), elapsed_ms = elapsed * 1e3, error = %e.message, "request rejected")
         }
-        None => tracing::debug!(status = status.as_u16(), elapsed_ms = elapsed * 1e3, "request done"),
+        None => tracing::debug!(
+            status = status.as_u16(),
+            elapsed_ms = elapsed * 1e3,
+            "request done"
+        ),
     }
     response
 }
@@ -221,4 +253,37 @@ pub async fn auth(State(state): State<AppState>, req: Request, next: Next) -> Re
 /// SHA-256 of bytes as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     hex::encode(Sha256::digest(bytes))
+}
+
+/// Serves `state` on `listener` with `workers` audit workers beside the server, until
+/// `shutdown` completes; then stops accepting requests, lets in-flight ones finish, and
+/// stops the workers so that running audits are queued again for the next start.
+pub async fn serve(
+    listener: tokio::net::TcpListener,
+    state: AppState,
+    workers: usize,
+    shutdown: impl std::future::Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    let (tx, rx) = tokio::sync::watch::channel(false);
+    let mut server_rx = rx.clone();
+    let server = axum::serve(listener, app(state.clone())).with_graceful_shutdown(async move {
+        while !*server_rx.borrow() {
+            if server_rx.changed().await.is_err() {
+                break;
+            }
+        }
+    });
+    let jobs = state.jobs.clone().run_workers(workers, rx);
+    let signal = async move {
+        shutdown.await;
+        tracing::info!("shutting down: no new requests; running audits will be queued again");
+        let _ = tx.send(true);
+    };
+    let (served, (), ()) = tokio::join!(server, jobs, signal);
+    served
+}
+
+/// The OpenAPI document served at `/openapi.yaml`.
+pub fn openapi_yaml() -> &'static str {
+    system::OPENAPI_YAML
 }

@@ -47,7 +47,12 @@ impl From<StoredRoad> for RoadBody {
 /// the importer sniffs the content.
 pub fn essence(headers: &HeaderMap) -> Option<String> {
     let v = headers.get(header::CONTENT_TYPE)?.to_str().ok()?;
-    let essence = v.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+    let essence = v
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
     if essence.is_empty() || essence == "application/octet-stream" {
         None
     } else {
@@ -57,7 +62,11 @@ pub fn essence(headers: &HeaderMap) -> Option<String> {
 
 /// Imports (on a blocking thread: interpolation of long roads takes a while) and stores a
 /// road; nothing is stored when the import fails.
-pub async fn import_and_store(state: &AppState, bytes: Vec<u8>, content_type: Option<String>) -> Result<StoredRoad, ApiError> {
+pub async fn import_and_store(
+    state: &AppState,
+    bytes: Vec<u8>,
+    content_type: Option<String>,
+) -> Result<StoredRoad, ApiError> {
     let engine = state.engine.clone();
     let ct = content_type.clone();
     let (bytes, imported) = tokio::task::spawn_blocking(move || {
@@ -88,26 +97,57 @@ pub async fn import_and_store(state: &AppState, bytes: Vec<u8>, content_type: Op
 }
 
 /// `POST /v1/roads`: body is a road file (native JSON or CSV, by Content-Type or sniffed).
-pub async fn create_road(State(state): State<AppState>, headers: HeaderMap, AppBytes(body): AppBytes) -> Result<Response, ApiError> {
+pub async fn create_road(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    AppBytes(body): AppBytes,
+) -> Result<Response, ApiError> {
     let stored = import_and_store(&state, body.to_vec(), essence(&headers)).await?;
     let location = format!("/v1/roads/{}", stored.id);
     tracing::info!(road_id = %stored.id, curves = stored.curves.len(), "road stored");
-    Ok((StatusCode::CREATED, [(header::LOCATION, location)], AppJson(RoadBody::from(stored))).into_response())
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, location)],
+        AppJson(RoadBody::from(stored)),
+    )
+        .into_response())
 }
 
 async fn load_road(state: &AppState, road_id: &str) -> Result<StoredRoad, ApiError> {
-    state.store.road(road_id).await?.ok_or_else(|| ApiError::NotFound { what: "road", id: road_id.to_string() })
+    state
+        .store
+        .road(road_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound {
+            what: "road",
+            id: road_id.to_string(),
+        })
 }
 
 /// `GET /v1/roads/{road_id}`.
-pub async fn get_road(State(state): State<AppState>, Path(road_id): Path<String>) -> Result<AppJson<RoadBody>, ApiError> {
+pub async fn get_road(
+    State(state): State<AppState>,
+    Path(road_id): Path<String>,
+) -> Result<AppJson<RoadBody>, ApiError> {
     Ok(AppJson(RoadBody::from(load_road(&state, &road_id).await?)))
 }
 
 /// `GET /v1/roads/{road_id}/curves`.
-pub async fn get_curves(State(state): State<AppState>, Path(road_id): Path<String>) -> Result<AppJson<Value>, ApiError> {
-    let road = load_road(&state, &road_id).await?;
-    Ok(AppJson(serde_json::json!({ "road_id": road.id, "curves": road.curves })))
+pub async fn get_curves(
+    State(state): State<AppState>,
+    Path(road_id): Path<String>,
+) -> Result<AppJson<Value>, ApiError> {
+    let curves = state
+        .store
+        .road_curves(&road_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound {
+            what: "road",
+            id: road_id.clone(),
+        })?;
+    Ok(AppJson(
+        serde_json::json!({ "road_id": road_id, "curves": curves }),
+    ))
 }
 
 /// Filters of the recommended-speeds route.
@@ -124,18 +164,35 @@ pub async fn recommended_speeds(
     Path((road_id, curve_no)): Path<(String, String)>,
     Query(filter): Query<RecommendationFilter>,
 ) -> Result<AppJson<Value>, ApiError> {
-    let road = load_road(&state, &road_id).await?;
+    let curves = state
+        .store
+        .road_curves(&road_id)
+        .await?
+        .ok_or_else(|| ApiError::NotFound {
+            what: "road",
+            id: road_id.clone(),
+        })?;
     let curve_no: u32 = curve_no
         .parse()
         .ok()
-        .filter(|n| road.curves.iter().any(|c| c.curve_no == *n))
-        .ok_or_else(|| ApiError::NotFound { what: "curve", id: format!("{road_id}/curves/{curve_no}") })?;
+        .filter(|n| curves.iter().any(|c| c.curve_no == *n))
+        .ok_or_else(|| ApiError::NotFound {
+            what: "curve",
+            id: format!("{road_id}/curves/{curve_no}"),
+        })?;
     let found = state
         .store
-        .recommended_speeds(&road_id, curve_no, filter.vehicle.as_deref(), filter.condition.as_deref())
+        .recommended_speeds(
+            &road_id,
+            curve_no,
+            filter.vehicle.as_deref(),
+            filter.condition.as_deref(),
+        )
         .await?;
     let Some((audit_id, rows)) = found else {
-        return Err(ApiError::NoResults(format!("no audit of road {road_id} has finished yet; POST /v1/audits first")));
+        return Err(ApiError::NoResults(format!(
+            "no audit of road {road_id} has finished yet; POST /v1/audits first"
+        )));
     };
     let mut recommendations = Vec::with_capacity(rows.len());
     for row in rows {

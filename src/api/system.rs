@@ -1,7 +1,7 @@
 //! `/healthz`, `/metrics`, `/openapi.yaml` and the fallback.
 
 use axum::extract::State;
-use axum::http::{header, StatusCode, Uri};
+use axum::http::{header, Method, StatusCode, Uri};
 use axum::response::{IntoResponse, Response};
 use serde_json::json;
 
@@ -13,9 +13,16 @@ pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
 /// `GET /healthz`: 200 when the database answers, 503 otherwise. Never needs the API key.
 pub async fn healthz(State(state): State<AppState>) -> Response {
     if state.store.ping().await {
-        (StatusCode::OK, axum::Json(json!({"status": "ok", "database": "ok"}))).into_response()
+        (
+            StatusCode::OK,
+            axum::Json(json!({"status": "ok", "database": "ok"})),
+        )
+            .into_response()
     } else {
-        (StatusCode::SERVICE_UNAVAILABLE, axum::Json(json!({"status": "unavailable", "database": "unreachable"})))
+        (
+            StatusCode::SERVICE_UNAVAILABLE,
+            axum::Json(json!({"status": "unavailable", "database": "unreachable"})),
+        )
             .into_response()
     }
 }
@@ -24,7 +31,14 @@ pub async fn healthz(State(state): State<AppState>) -> Response {
 pub async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     let counts = state.store.audit_counts().await?;
     let text = state.metrics.render(&counts);
-    Ok(([(header::CONTENT_TYPE, "text/plain; version=0.0.4; charset=utf-8")], text).into_response())
+    Ok((
+        [(
+            header::CONTENT_TYPE,
+            "text/plain; version=0.0.4; charset=utf-8",
+        )],
+        text,
+    )
+        .into_response())
 }
 
 /// `GET /openapi.yaml`.
@@ -34,5 +48,13 @@ pub async fn openapi() -> Response {
 
 /// Any path no route matches: a 404 problem.
 pub async fn unknown_route(uri: Uri) -> ApiError {
-    ApiError::NotFound { what: "route", id: uri.path().to_string() }
+    ApiError::NotFound {
+        what: "route",
+        id: uri.path().to_string(),
+    }
+}
+
+/// A known path with a method it does not answer: a 405 problem.
+pub async fn method_not_allowed(method: Method) -> ApiError {
+    ApiError::MethodNotAllowed(method.to_string())
 }

@@ -40,7 +40,9 @@ pub struct VehicleRequestBody {
 fn valid_id(id: &str) -> bool {
     !id.is_empty()
         && id.len() <= 64
-        && id.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_' || b == b'-')
+        && id
+            .bytes()
+            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'_' || b == b'-')
 }
 
 /// `POST /v1/vehicles` → 201 with the vehicle summary; 409 when the id is taken.
@@ -52,7 +54,9 @@ pub async fn create_vehicle(
         .vehicle
         .get("id")
         .and_then(Value::as_str)
-        .ok_or_else(|| ApiError::InvalidInput(InputError::new("$.vehicle.id", "expected a string id")))?
+        .ok_or_else(|| {
+            ApiError::InvalidInput(InputError::new("$.vehicle.id", "expected a string id"))
+        })?
         .to_string();
     if !valid_id(&id) {
         return Err(ApiError::InvalidInput(InputError::new(
@@ -61,7 +65,9 @@ pub async fn create_vehicle(
         )));
     }
     if state.engine.vehicle_classes().iter().any(|v| v.id == id) {
-        return Err(ApiError::Conflict(format!("vehicle id {id:?} is a built-in class")));
+        return Err(ApiError::Conflict(format!(
+            "vehicle id {id:?} is a built-in class"
+        )));
     }
     let tir_text = match &body.tir {
         Some(t) => Some(t.clone()),
@@ -74,10 +80,11 @@ pub async fn create_vehicle(
     let engine = state.engine.clone();
     let (params, tir) = (body.vehicle.clone(), tir_text.clone());
     let vid = id.clone();
-    let mut summary = tokio::task::spawn_blocking(move || engine.check_vehicle(&vid, &params, tir.as_deref()))
-        .await
-        .map_err(|e| ApiError::Internal(format!("vehicle check task: {e}")))?
-        .map_err(ApiError::InvalidInput)?;
+    let mut summary =
+        tokio::task::spawn_blocking(move || engine.check_vehicle(&vid, &params, tir.as_deref()))
+            .await
+            .map_err(|e| ApiError::Internal(format!("vehicle check task: {e}")))?
+            .map_err(ApiError::InvalidInput)?;
     summary.source = "custom".into();
     let stored = StoredVehicle {
         id: id.clone(),
@@ -87,7 +94,9 @@ pub async fn create_vehicle(
         created_at: now_rfc3339(),
     };
     if !state.store.insert_vehicle(&stored).await? {
-        return Err(ApiError::Conflict(format!("vehicle id {id:?} exists already")));
+        return Err(ApiError::Conflict(format!(
+            "vehicle id {id:?} exists already"
+        )));
     }
     Ok((StatusCode::CREATED, AppJson(summary)).into_response())
 }

@@ -1,10 +1,212 @@
-//! `roadaudit audit` (being written).
+//! `roadaudit audit FILE [--vehicles …] [--conditions …] [--format json|csv|geojson|html] [--out PATH]`:
+//! the whole audit in process, no server. Progress bar and a summary table on stderr, the
+//! report on stdout or `--out`.
+//!
+//! Defaults: every built-in class (`sedan,suv,bus,truck,heavy_duty`) and the conditions
+//! `measured,dry,wet` (the road's own friction, then the two reference pavements of
+//! DESIGN §6; `slippery` and `icy` on request).
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Mutex;
+
+use dvres::audit::{run_audit, AuditOptions, AuditPlan, AuditReport, Condition, Progress};
+use dvres::road::{import, Road};
+use dvres::vehicle::{classes, Vehicle};
+
+use super::CliError;
+use crate::report::{render, ReportFormat};
+
+/// Default conditions of `roadaudit audit`.
+pub const DEFAULT_CONDITIONS: &str = "measured,dry,wet";
 
 /// Arguments of `roadaudit audit`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Road file: native JSON or CSV (DESIGN §4).
+    pub file: PathBuf,
+    /// Comma-separated vehicle class ids or paths to vehicle JSON files. Default: every class.
+    #[arg(long, value_delimiter = ',')]
+    pub vehicles: Option<Vec<String>>,
+    /// Comma-separated surface conditions: measured, dry, wet, slippery, icy.
+    #[arg(long, value_delimiter = ',', default_value = DEFAULT_CONDITIONS)]
+    pub conditions: Vec<String>,
+    /// Report format: json, csv, geojson or html.
+    #[arg(long, default_value = "json")]
+    pub format: String,
+    /// Write the report here instead of stdout.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Side-friction safety margin δ (seed 002 eq. 12).
+    #[arg(long, default_value_t = 0.182)]
+    pub safety_margin: f64,
+    /// Rollover criterion on |LTR| (seed 003).
+    #[arg(long, default_value_t = 0.8)]
+    pub ltr_limit: f64,
+    /// Recommended speeds are rounded down to this step, km/h.
+    #[arg(long, default_value_t = 5.0)]
+    pub speed_step_kmh: f64,
+    /// No progress bar or summary on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Reads and imports a road file; the content type comes from the extension when it says
+/// json or csv, else from the content.
+pub fn load_road(path: &Path) -> Result<Road, CliError> {
+    let bytes = super::read_file(path)?;
+    let content_type = match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("json") => Some("application/json"),
+        Some(e) if e.eq_ignore_ascii_case("csv") => Some("text/csv"),
+        _ => None,
+    };
+    import(&bytes, content_type)
+        .map(|i| i.road)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// A vehicle by class id, or from a vehicle JSON file whose `.tir` path (if not a built-in
+/// tire name) is read relative to the JSON file's directory.
+pub fn load_vehicle(spec: &str) -> Result<Vehicle, CliError> {
+    let spec = spec.trim();
+    if let Some(v) = classes::builtin(spec) {
+        return Ok(v);
+    }
+    let path = Path::new(spec);
+    if !path.is_file() {
+        return Err(CliError::Input(format!(
+            "unknown vehicle `{spec}`: expected one of {} or a path to a vehicle JSON file",
+            classes::ids().join(", ")
+        )));
+    }
+    let json = String::from_utf8(super::read_file(path)?)
+        .map_err(|_| CliError::Input(format!("{}: not UTF-8 text", path.display())))?;
+    let params = classes::parse_params(&json)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    let tir_text = match &params.tire {
+        dvres::vehicle::TireSpec::Pac2002 { tir } if dvres::tire::builtin_tir(tir).is_none() => {
+            let tir_path = path.parent().unwrap_or(Path::new(".")).join(tir);
+            let bytes = super::read_file(&tir_path)?;
+            Some(
+                String::from_utf8(bytes).map_err(|_| {
+                    CliError::Input(format!("{}: not UTF-8 text", tir_path.display()))
+                })?,
+            )
+        }
+        _ => None,
+    };
+    Vehicle::from_params(params, tir_text.as_deref())
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// Parses a condition list.
+pub fn parse_conditions(names: &[String]) -> Result<Vec<Condition>, CliError> {
+    names
+        .iter()
+        .map(|n| {
+            n.parse::<Condition>()
+                .map_err(|e| CliError::Input(e.to_string()))
+        })
+        .collect()
+}
+
+/// The stderr summary: per curve and vehicle × condition the recommended speed, governing
+/// criterion, posted / design speed and an ADVISORY flag.
+pub fn summary_table(report: &AuditReport) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>5} {:>8} {:<12} {:<9} {:>11} {:<15} {:>7} {:>7}  flag",
+        "curve", "R_m", "vehicle", "condition", "recommended", "governed_by", "posted", "design"
+    );
+    let fmt_opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.0}"));
+    for c in &report.curves {
+        for r in &c.results {
+            let governed = serde_json::to_value(r.governing_criterion)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "{:>5} {:>8.0} {:<12} {:<9} {:>11.0} {:<15} {:>7} {:>7}  {}",
+                c.curve.curve_no,
+                c.curve.min_radius_m,
+                r.vehicle,
+                r.condition,
+                r.recommended_speed_kmh,
+                governed,
+                fmt_opt(c.curve.posted_speed_kmh),
+                fmt_opt(c.curve.design_speed_kmh),
+                if r.advisory_needed { "ADVISORY" } else { "" }
+            );
+        }
+    }
+    s
+}
 
 /// Runs `roadaudit audit`.
-pub fn run(_args: Args) -> Result<(), super::CliError> {
-    Err(super::CliError::Failed("roadaudit audit: not built yet".into()))
+pub fn run(args: Args) -> Result<(), CliError> {
+    let format: ReportFormat = args
+        .format
+        .parse()
+        .map_err(|e| CliError::Input(format!("--format: {e}")))?;
+    let road = load_road(&args.file)?;
+    let vehicle_specs: Vec<String> = match &args.vehicles {
+        Some(v) if !v.is_empty() => v.clone(),
+        _ => classes::ids().iter().map(|s| s.to_string()).collect(),
+    };
+    let vehicles = vehicle_specs
+        .iter()
+        .map(|s| load_vehicle(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let conditions = parse_conditions(&args.conditions)?;
+    let options = AuditOptions {
+        safety_margin: args.safety_margin,
+        ltr_limit: args.ltr_limit,
+        speed_step_kmh: args.speed_step_kmh,
+        ..AuditOptions::default()
+    };
+    options
+        .validate()
+        .map_err(|e| CliError::Input(e.to_string()))?;
+    let plan = AuditPlan {
+        vehicles,
+        conditions,
+        options,
+    };
+
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::with_draw_target(
+            Some(0),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs {msg}",
+        ) {
+            b.set_style(style);
+        }
+        b.set_message(format!("{} curves", road.curves().len()));
+        b
+    };
+    let bar_lock = Mutex::new(bar);
+    let progress = |p: Progress| {
+        if let Ok(b) = bar_lock.lock() {
+            b.set_length(p.total);
+            b.set_position(p.done);
+        }
+    };
+    let cancel = AtomicBool::new(false);
+    let report =
+        run_audit(&road, &plan, &progress, &cancel).map_err(|e| CliError::Failed(e.to_string()))?;
+    if let Ok(b) = bar_lock.lock() {
+        b.finish_and_clear();
+    }
+    if !args.quiet {
+        eprint!("{}", summary_table(&report));
+    }
+    let text = render(&report, &road, format).map_err(|e| CliError::Failed(e.to_string()))?;
+    super::write_output(args.out.as_deref(), &text)
 }

@@ -118,7 +118,10 @@ pub fn render_table(imported: &Imported) -> String {
         let _ = writeln!(out, "{}", row(c));
     }
     if road.curves().iter().any(|c| c.adverse_superelevation) {
-        let _ = writeln!(out, "! adverse superelevation (cross slope toward the outside of the curve)");
+        let _ = writeln!(
+            out,
+            "! adverse superelevation (cross slope toward the outside of the curve)"
+        );
     }
     out
 }

@@ -40,21 +40,29 @@ impl CliError {
 
 /// Reads a whole file, mapping the error to [`CliError::Io`] with the path.
 pub fn read_file(path: &std::path::Path) -> Result<Vec<u8>, CliError> {
-    std::fs::read(path).map_err(|source| CliError::Io { path: path.display().to_string(), source })
+    std::fs::read(path).map_err(|source| CliError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }
 
 /// Writes `text` to `out` or, when `out` is `None`, to standard output.
 pub fn write_output(out: Option<&std::path::Path>, text: &str) -> Result<(), CliError> {
     use std::io::Write as _;
     match out {
-        Some(path) => std::fs::write(path, text)
-            .map_err(|source| CliError::Io { path: path.display().to_string(), source }),
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Io {
+            path: path.display().to_string(),
+            source,
+        }),
         None => {
             let mut stdout = std::io::stdout().lock();
             stdout
                 .write_all(text.as_bytes())
                 .and_then(|_| stdout.flush())
-                .map_err(|source| CliError::Io { path: "<stdout>".into(), source })
+                .map_err(|source| CliError::Io {
+                    path: "<stdout>".into(),
+                    source,
+                })
         }
     }
 }

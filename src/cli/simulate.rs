@@ -1,10 +1,110 @@
-//! `roadaudit simulate` (being written).
+//! `roadaudit simulate FILE --vehicle V --speed-kmh S [--condition C] [--out telemetry.csv] [--open-loop SPEC.json]
+//! [--from-m S0] [--to-m S1]`: one run's full telemetry as the contract CSV (DESIGN §7).
+//!
+//! Closed loop (default): the audit's driver at constant target speed, from the start of the
+//! road (or `--from-m`) to its end (or `--to-m`), starting at the target speed. With
+//! `--open-loop`, the manoeuvre of an `OpenLoopSpec` JSON file drives instead.
+
+use std::path::PathBuf;
+
+use dvres::audit::{Condition, ConditionSurface};
+use dvres::driver::{DriverParams, DriverVehicle, PreviewDriver, SpeedMode};
+use dvres::road::Surface;
+use dvres::sim::{
+    self, open_loop::OpenLoop, open_loop::OpenLoopSpec, Controller, ModelKind, RunSpec,
+};
+use dvres::units::kmh_to_mps;
+
+use super::audit::{load_road, load_vehicle};
+use super::CliError;
 
 /// Arguments of `roadaudit simulate`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Road file: native JSON or CSV (DESIGN §4).
+    pub file: PathBuf,
+    /// Vehicle class id or path to a vehicle JSON file.
+    #[arg(long)]
+    pub vehicle: String,
+    /// Target (and initial) speed, km/h.
+    #[arg(long)]
+    pub speed_kmh: f64,
+    /// Surface condition: measured, dry, wet, slippery, icy.
+    #[arg(long, default_value = "measured")]
+    pub condition: String,
+    /// Write the telemetry CSV here instead of stdout.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// An open-loop manoeuvre (OpenLoopSpec JSON) instead of the closed-loop driver.
+    #[arg(long)]
+    pub open_loop: Option<PathBuf>,
+    /// Start station, m (default: the road's start).
+    #[arg(long)]
+    pub from_m: Option<f64>,
+    /// End station, m (default: the road's end).
+    #[arg(long)]
+    pub to_m: Option<f64>,
+    /// Use the single-track model instead of the full vehicle.
+    #[arg(long)]
+    pub single_track: bool,
+}
 
 /// Runs `roadaudit simulate`.
-pub fn run(_args: Args) -> Result<(), super::CliError> {
-    Err(super::CliError::Failed("roadaudit simulate: not built yet".into()))
+pub fn run(args: Args) -> Result<(), CliError> {
+    if !(args.speed_kmh.is_finite() && args.speed_kmh > 0.0) {
+        return Err(CliError::Input(format!(
+            "--speed-kmh {}: expected a speed > 0",
+            args.speed_kmh
+        )));
+    }
+    let road = load_road(&args.file)?;
+    let vehicle = load_vehicle(&args.vehicle)?;
+    let condition: Condition = args
+        .condition
+        .parse()
+        .map_err(|e: dvres::audit::AuditError| CliError::Input(e.to_string()))?;
+    let surface = ConditionSurface::new(&road, condition);
+    let speed_mps = kmh_to_mps(args.speed_kmh);
+    let spec = RunSpec {
+        start_station_m: args.from_m.unwrap_or(surface.start_station_m()),
+        end_station_m: args.to_m.unwrap_or(surface.end_station_m()),
+        initial_speed_mps: speed_mps,
+        model: if args.single_track {
+            ModelKind::SingleTrack
+        } else {
+            ModelKind::Full
+        },
+        ..RunSpec::default()
+    };
+    let mut controller: Box<dyn Controller> = match &args.open_loop {
+        Some(path) => {
+            let text = super::read_file(path)?;
+            let spec: OpenLoopSpec = serde_json::from_slice(&text)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            Box::new(
+                OpenLoop::new(spec, &vehicle)
+                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?,
+            )
+        }
+        None => Box::new(
+            PreviewDriver::new(
+                DriverVehicle::from_vehicle(&vehicle),
+                DriverParams::default(),
+                SpeedMode::Constant {
+                    target_speed_mps: speed_mps,
+                },
+            )
+            .map_err(|e| CliError::Input(e.to_string()))?,
+        ),
+    };
+    let telemetry = sim::run(&vehicle, &surface, controller.as_mut(), &spec)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    let mut csv = String::new();
+    telemetry.write_csv(&mut csv);
+    eprintln!(
+        "roadaudit simulate: {} rows, ended by {:?}",
+        telemetry.len(),
+        telemetry.termination
+    );
+    super::write_output(args.out.as_deref(), &csv)
 }

@@ -26,7 +26,10 @@ pub struct InputError {
 impl InputError {
     /// A new input error.
     pub fn new(location: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { location: location.into(), message: message.into() }
+        Self {
+            location: location.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -141,17 +144,29 @@ pub struct VehicleSummary {
 /// What the service needs of the engine.
 pub trait Engine: Send + Sync + 'static {
     /// Imports a road file (`dvres::road::import`): the one entry point for every format.
-    fn import_road(&self, bytes: &[u8], content_type: Option<&str>) -> Result<ImportedRoad, ImportError>;
+    fn import_road(
+        &self,
+        bytes: &[u8],
+        content_type: Option<&str>,
+    ) -> Result<ImportedRoad, ImportError>;
     /// The built-in vehicle classes.
     fn vehicle_classes(&self) -> Vec<VehicleSummary>;
     /// Validates a custom vehicle (parameter JSON and optional `.tir` text).
-    fn check_vehicle(&self, id: &str, params: &serde_json::Value, tir_text: Option<&str>)
-        -> Result<VehicleSummary, InputError>;
+    fn check_vehicle(
+        &self,
+        id: &str,
+        params: &serde_json::Value,
+        tir_text: Option<&str>,
+    ) -> Result<VehicleSummary, InputError>;
     /// The text of a built-in tire file by name.
     fn builtin_tire(&self, name: &str) -> Option<String>;
     /// Validates condition names and options; `location` of an error is a JSON path into
     /// the request body (`$.conditions[1]`, `$.options.safety_margin`).
-    fn check_plan(&self, conditions: &[String], options: &serde_json::Value) -> Result<(), InputError>;
+    fn check_plan(
+        &self,
+        conditions: &[String],
+        options: &serde_json::Value,
+    ) -> Result<(), InputError>;
     /// Condition names used when a request gives none.
     fn default_conditions(&self) -> Vec<String>;
     /// Vehicle ids used when a request gives none.

@@ -12,6 +12,7 @@
 //! queue, so a stopped server resumes them at the next start — as does a killed one, via
 //! [`crate::store::Store::requeue_running`].
 
+mod dvres_engine;
 mod engine;
 
 use std::collections::HashMap;
@@ -22,7 +23,11 @@ use std::time::{Duration, Instant};
 use tokio::sync::{watch, Notify};
 use tracing::Instrument as _;
 
-pub use engine::{AuditJob, Engine, ImportError, ImportedRoad, InputError, JobRequest, JobVehicle, RunError, VehicleSummary};
+pub use dvres_engine::DvresEngine;
+pub use engine::{
+    AuditJob, Engine, ImportError, ImportedRoad, InputError, JobRequest, JobVehicle, RunError,
+    VehicleSummary,
+};
 
 use crate::api::metrics::Metrics;
 use crate::store::{AuditStatus, Store, StoreError};
@@ -59,7 +64,9 @@ pub struct JobRunner {
 
 impl std::fmt::Debug for JobRunner {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("JobRunner").field("progress_interval", &self.progress_interval).finish_non_exhaustive()
+        f.debug_struct("JobRunner")
+            .field("progress_interval", &self.progress_interval)
+            .finish_non_exhaustive()
     }
 }
 
@@ -127,18 +134,31 @@ impl JobRunner {
             Ok(r) => r,
             Err(e) => {
                 tracing::error!(error = %e, "stored audit request unreadable");
-                self.store.finish_failure(&id, "the stored audit request could not be read").await?;
+                self.store
+                    .finish_failure(&id, "the stored audit request could not be read")
+                    .await?;
                 return Ok(ExecutionOutcome::Failed(id));
             }
         };
-        let Some((road_bytes, road_content_type)) = self.store.road_original(&row.road_id).await? else {
-            self.store.finish_failure(&id, "the audited road no longer exists").await?;
+        let Some((road_bytes, road_content_type)) = self.store.road_original(&row.road_id).await?
+        else {
+            self.store
+                .finish_failure(&id, "the audited road no longer exists")
+                .await?;
             return Ok(ExecutionOutcome::Failed(id));
         };
-        let job = AuditJob { audit_id: id.clone(), road_bytes, road_content_type, request };
+        let job = AuditJob {
+            audit_id: id.clone(),
+            road_bytes,
+            road_content_type,
+            request,
+        };
 
         let cancel = Arc::new(AtomicBool::new(false));
-        self.running.lock().unwrap_or_else(|p| p.into_inner()).insert(id.clone(), cancel.clone());
+        self.running
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .insert(id.clone(), cancel.clone());
         // The row may have been cancelled between the claim and the registration above.
         if let Some(now) = self.store.audit(&id).await? {
             if now.status != AuditStatus::Running {
@@ -178,15 +198,28 @@ impl JobRunner {
                 }
             }
         };
-        self.running.lock().unwrap_or_else(|p| p.into_inner()).remove(&id);
+        self.running
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .remove(&id);
         let runs = done.load(Ordering::Relaxed);
         self.metrics.add_runs(runs);
 
         let outcome = match joined {
             Ok(Ok(report)) => {
-                self.store.update_progress(&id, runs, total.load(Ordering::Relaxed).max(runs)).await?;
-                if self.store.finish_success(&id, &row.road_id, &report).await? {
-                    tracing::info!(runs, elapsed_s = started.elapsed().as_secs_f64(), "audit succeeded");
+                self.store
+                    .update_progress(&id, runs, total.load(Ordering::Relaxed).max(runs))
+                    .await?;
+                if self
+                    .store
+                    .finish_success(&id, &row.road_id, &report)
+                    .await?
+                {
+                    tracing::info!(
+                        runs,
+                        elapsed_s = started.elapsed().as_secs_f64(),
+                        "audit succeeded"
+                    );
                     ExecutionOutcome::Succeeded(id)
                 } else {
                     tracing::info!("audit finished after it was cancelled; results dropped");
@@ -212,11 +245,14 @@ impl JobRunner {
             Err(join_error) => {
                 // A panic in the engine: log the detail, store a safe message.
                 tracing::error!(error = %join_error, "audit task panicked");
-                self.store.finish_failure(&id, "internal error while simulating").await?;
+                self.store
+                    .finish_failure(&id, "internal error while simulating")
+                    .await?;
                 ExecutionOutcome::Failed(id)
             }
         };
-        self.metrics.observe_audit_duration(started.elapsed().as_secs_f64());
+        self.metrics
+            .observe_audit_duration(started.elapsed().as_secs_f64());
         Ok(outcome)
     }
 
@@ -260,3 +296,6 @@ impl JobRunner {
         tracing::debug!(worker = n, "worker stopped");
     }
 }
+
+#[cfg(test)]
+mod tests;

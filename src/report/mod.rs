@@ -81,18 +81,30 @@ pub fn sample_plan(surface: &dyn Surface) -> Vec<PlanPoint> {
         .map(|i| {
             let s = if i == n { s1 } else { s0 + i as f64 * step };
             let c = surface.centerline(s);
-            PlanPoint { station_m: c.station_m, x_m: c.x_m, y_m: c.y_m }
+            PlanPoint {
+                station_m: c.station_m,
+                x_m: c.x_m,
+                y_m: c.y_m,
+            }
         })
         .collect()
 }
 
 /// Renders `report` for a road given as a [`Surface`] (a `dvres::road::Road`).
-pub fn render(report: &AuditReport, road: &dyn Surface, format: ReportFormat) -> Result<String, ReportError> {
+pub fn render(
+    report: &AuditReport,
+    road: &dyn Surface,
+    format: ReportFormat,
+) -> Result<String, ReportError> {
     render_with_plan(report, &sample_plan(road), format)
 }
 
 /// Renders `report` with the road's sampled plan polyline (see [`sample_plan`]).
-pub fn render_with_plan(report: &AuditReport, plan: &[PlanPoint], format: ReportFormat) -> Result<String, ReportError> {
+pub fn render_with_plan(
+    report: &AuditReport,
+    plan: &[PlanPoint],
+    format: ReportFormat,
+) -> Result<String, ReportError> {
     match format {
         ReportFormat::Json => {
             let mut s = serde_json::to_string_pretty(report)?;
@@ -158,7 +170,10 @@ fn opt(v: Option<f64>) -> String {
 
 /// A serde enum's snake_case name.
 fn name_of<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
 }
 
 fn csv_field(s: &str) -> String {
@@ -219,17 +234,27 @@ fn csv(report: &AuditReport) -> String {
 /// Plan points from `s0` to `s1`, the ends interpolated on the polyline.
 fn plan_section(plan: &[PlanPoint], s0: f64, s1: f64) -> Vec<[f64; 2]> {
     let at = |s: f64| -> Option<[f64; 2]> {
-        let i = plan.windows(2).position(|w| w[0].station_m <= s && s <= w[1].station_m)?;
+        let i = plan
+            .windows(2)
+            .position(|w| w[0].station_m <= s && s <= w[1].station_m)?;
         let (a, b) = (plan[i], plan[i + 1]);
         let ds = b.station_m - a.station_m;
-        let t = if ds > 0.0 { (s - a.station_m) / ds } else { 0.0 };
+        let t = if ds > 0.0 {
+            (s - a.station_m) / ds
+        } else {
+            0.0
+        };
         Some([a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)])
     };
     let mut pts = Vec::new();
     if let Some(p) = at(s0) {
         pts.push(p);
     }
-    pts.extend(plan.iter().filter(|p| p.station_m > s0 && p.station_m < s1).map(|p| [p.x_m, p.y_m]));
+    pts.extend(
+        plan.iter()
+            .filter(|p| p.station_m > s0 && p.station_m < s1)
+            .map(|p| [p.x_m, p.y_m]),
+    );
     if let Some(p) = at(s1) {
         pts.push(p);
     }
@@ -251,7 +276,10 @@ fn result_summary(r: &CurveResult) -> Value {
 }
 
 fn lowest_recommended(c: &CurveReport) -> Option<f64> {
-    c.results.iter().map(|r| r.recommended_speed_kmh).fold(None, |acc, v| Some(acc.map_or(v, |a: f64| a.min(v))))
+    c.results
+        .iter()
+        .map(|r| r.recommended_speed_kmh)
+        .fold(None, |acc, v| Some(acc.map_or(v, |a: f64| a.min(v))))
 }
 
 fn geojson(report: &AuditReport, plan: &[PlanPoint]) -> Value {
@@ -265,9 +293,18 @@ fn geojson(report: &AuditReport, plan: &[PlanPoint]) -> Value {
         let mut props = serde_json::to_value(&c.curve).unwrap_or(Value::Null);
         if let Some(obj) = props.as_object_mut() {
             obj.insert("kind".into(), json!("curve"));
-            obj.insert("recommended_speed_kmh_min".into(), json!(lowest_recommended(c)));
-            obj.insert("advisory_needed".into(), json!(c.results.iter().any(|r| r.advisory_needed)));
-            obj.insert("results".into(), Value::Array(c.results.iter().map(result_summary).collect()));
+            obj.insert(
+                "recommended_speed_kmh_min".into(),
+                json!(lowest_recommended(c)),
+            );
+            obj.insert(
+                "advisory_needed".into(),
+                json!(c.results.iter().any(|r| r.advisory_needed)),
+            );
+            obj.insert(
+                "results".into(),
+                Value::Array(c.results.iter().map(result_summary).collect()),
+            );
         }
         features.push(json!({
             "type": "Feature",
@@ -284,7 +321,10 @@ fn geojson(report: &AuditReport, plan: &[PlanPoint]) -> Value {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// Colour of a curve in the plan view: green when no vehicle needs an advisory, amber when
@@ -294,7 +334,9 @@ fn curve_colour(c: &CurveReport) -> &'static str {
     let reference = c.curve.posted_speed_kmh.or(c.curve.design_speed_kmh);
     let severe = c.results.iter().any(|r| {
         reference.is_some_and(|v| r.recommended_speed_kmh <= v - 20.0)
-            || r.at_posted_speed.as_ref().is_some_and(|m| m.outcome >= dvres::audit::report::Outcome::LaneDeparture)
+            || r.at_posted_speed
+                .as_ref()
+                .is_some_and(|m| m.outcome >= dvres::audit::report::Outcome::LaneDeparture)
     });
     if severe {
         "#c0392b"
@@ -324,12 +366,15 @@ fn svg(report: &AuditReport, plan: &[PlanPoint]) -> String {
     let tx = |x: f64| (x - x0) * scale + MARGIN_PX;
     let ty = |y: f64| (y1 - y) * scale + MARGIN_PX;
     let path = |pts: &[[f64; 2]]| -> String {
-        pts.iter().map(|p| format!("{:.1},{:.1}", tx(p[0]), ty(p[1]))).collect::<Vec<_>>().join(" ")
+        pts.iter()
+            .map(|p| format!("{:.1},{:.1}", tx(p[0]), ty(p[1])))
+            .collect::<Vec<_>>()
+            .join(" ")
     };
     let mut out = String::new();
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH_PX:.0}\" height=\"{height_px:.0}\" viewBox=\"0 0 {WIDTH_PX:.0} {height_px:.0}\" role=\"img\" aria-label=\"plan view\">\n"
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH_PX:.0}\" height=\"{height_px:.0}\" viewBox=\"0 0 {WIDTH_PX:.0} {height_px:.0}\" role=\"img\" aria-label=\"plan view\">"
     );
     let all: Vec<[f64; 2]> = plan.iter().map(|p| [p.x_m, p.y_m]).collect();
     let _ = writeln!(
@@ -389,7 +434,11 @@ fn html(report: &AuditReport, plan: &[PlanPoint]) -> String {
     for c in &report.curves {
         let cv = &c.curve;
         for r in &c.results {
-            let class = if r.advisory_needed { " class=\"adv\"" } else { "" };
+            let class = if r.advisory_needed {
+                " class=\"adv\""
+            } else {
+                ""
+            };
             let _ = writeln!(
                 out,
                 "<tr{class}><td>{}</td><td>{:.0}–{:.0}</td><td class=\"l\">{}</td><td>{:.0}</td><td>{:.3}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
@@ -418,4 +467,4 @@ fn html(report: &AuditReport, plan: &[PlanPoint]) -> String {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -1,1 +1,211 @@
-//! Renderer checks on a hand-built report.
+//! Renderer checks on a hand-built report and a known plan (a straight line along x).
+
+use dvres::audit::report::{
+    Assumptions, AuditReport, Consistency, Criterion, CurveReport, CurveResult, Limits, Outcome,
+    RoadInfo, RunMetrics,
+};
+use dvres::road::{Curve, Direction, PlaneSurface};
+
+use super::*;
+
+/// Plan coordinates are compared to this absolute tolerance, m.
+const TOL_M: f64 = 1e-9;
+
+/// A report with two curves and two results on the first.
+pub(crate) fn sample_report() -> AuditReport {
+    let curve = |no: u32, s0: f64, s1: f64| Curve {
+        curve_no: no,
+        start_station_m: s0,
+        end_station_m: s1,
+        direction: if no == 1 {
+            Direction::Left
+        } else {
+            Direction::Right
+        },
+        min_radius_m: 287.0,
+        superelevation: 0.054,
+        adverse_superelevation: false,
+        arc_start_station_m: s0 + 60.0,
+        arc_end_station_m: s1 - 60.0,
+        arc_length_m: s1 - s0 - 120.0,
+        entry_transition_m: 60.0,
+        exit_transition_m: 60.0,
+        deflection_deg: 42.0,
+        min_friction_left: 0.7,
+        min_friction_right: 0.7,
+        grade_min: 0.0,
+        grade_max: 0.0,
+        posted_speed_kmh: Some(80.0),
+        design_speed_kmh: Some(80.0),
+        iri_m_per_km: None,
+        iso8608_class: None,
+    };
+    let result = |vehicle: &str, condition: &str, speed: f64, advisory: bool| CurveResult {
+        vehicle: vehicle.into(),
+        condition: condition.into(),
+        recommended_speed_kmh: speed,
+        governing_criterion: Criterion::Comfort,
+        limits: Limits {
+            side_slip_kmh: Some(152.0),
+            rollover_kmh: None,
+            lane_departure_kmh: Some(160.0),
+            comfort_kmh: Some(84.0),
+            side_friction_kmh: Some(120.5),
+        },
+        point_mass_speed_kmh: Some(84.0),
+        consistency: Consistency::Good,
+        advisory_needed: advisory,
+        at_posted_speed: Some(RunMetrics {
+            speed_kmh: 80.0,
+            f_max_n: 5000.0,
+            f_rms_n: 3000.25,
+            f_lf_n: 4800.0,
+            f_wheel_max_n: 1800.0,
+            f_wheel_max_wheel: "1R".into(),
+            ltr_max: 0.31,
+            ltr_rms: 0.2,
+            ltr_max_per_axle: vec![0.33, 0.29],
+            friction_utilisation_max: 0.4,
+            lateral_accel_max_ms2: 1.9,
+            lateral_deviation_max_m: 0.12,
+            sideslip_max_deg: 0.8,
+            outcome: Outcome::None,
+        }),
+        runs: 15,
+    };
+    AuditReport {
+        road: RoadInfo {
+            name: "Test road, \"quoted\" & <tagged>".into(),
+            length_m: 1000.0,
+            design_speed_kmh: Some(80.0),
+            posted_speed_kmh: Some(80.0),
+        },
+        assumptions: Assumptions {
+            safety_margin: 0.182,
+            ltr_limit: 0.8,
+            speed_step_kmh: 5.0,
+            roughness: "smooth".into(),
+            max_speed_kmh: 160.0,
+            telemetry_period_s: 0.01,
+        },
+        curves: vec![
+            CurveReport {
+                curve: curve(1, 100.0, 400.0),
+                results: vec![
+                    result("suv", "dry", 75.0, true),
+                    result("my,van", "wet", 85.0, false),
+                ],
+            },
+            CurveReport {
+                curve: curve(2, 600.0, 900.0),
+                results: vec![result("suv", "dry", 55.0, true)],
+            },
+        ],
+    }
+}
+
+fn straight_plan() -> Vec<PlanPoint> {
+    sample_plan(&PlaneSurface {
+        length_m: 1000.0,
+        ..PlaneSurface::default()
+    })
+}
+
+#[test]
+fn the_plan_sample_covers_the_whole_road_at_clamped_spacing() {
+    let plan = straight_plan();
+    assert_eq!(plan.len(), 1001, "1000 m at the 1 m minimum spacing");
+    assert_eq!(plan[0].station_m, 0.0);
+    assert!((plan[1000].station_m - 1000.0).abs() < TOL_M);
+    assert!(plan
+        .iter()
+        .all(|p| (p.x_m - p.station_m).abs() < TOL_M && p.y_m.abs() < TOL_M));
+}
+
+#[test]
+fn csv_has_one_row_per_curve_vehicle_and_condition_with_quoted_names() {
+    let text =
+        render_with_plan(&sample_report(), &straight_plan(), ReportFormat::Csv).expect("csv");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "header + 3 results");
+    assert_eq!(lines[0], CSV_COLUMNS.join(","));
+    assert!(lines[1].starts_with(
+        "1,100,400,left,287,0.054,80,80,suv,dry,75,comfort,152,,160,84,120.5,84,good,true,80,"
+    ));
+    assert!(lines[2].contains(",\"my,van\",wet,85,"), "{}", lines[2]);
+    assert!(lines[3].starts_with("2,600,900,right,"));
+    assert!(lines[1].ends_with(",none"));
+    // Every row has the header's column count (quoted comma excepted).
+    assert_eq!(lines[1].split(',').count(), CSV_COLUMNS.len());
+}
+
+#[test]
+fn json_round_trips_to_the_same_report() {
+    let report = sample_report();
+    let text = render_with_plan(&report, &[], ReportFormat::Json).expect("json");
+    let back: AuditReport = serde_json::from_str(&text).expect("parse");
+    assert_eq!(back, report);
+}
+
+#[test]
+fn geojson_has_a_linestring_per_curve_spanning_its_stations() {
+    let text = render_with_plan(&sample_report(), &straight_plan(), ReportFormat::GeoJson)
+        .expect("geojson");
+    let v: Value = serde_json::from_str(&text).expect("parse");
+    assert_eq!(v["type"], "FeatureCollection");
+    let features = v["features"].as_array().expect("features");
+    assert_eq!(features.len(), 3, "the road and two curves");
+    let c1 = &features[1];
+    assert_eq!(c1["geometry"]["type"], "LineString");
+    let coords = c1["geometry"]["coordinates"].as_array().expect("coords");
+    let first = coords[0][0].as_f64().expect("x");
+    let last = coords[coords.len() - 1][0].as_f64().expect("x");
+    assert!(
+        (first - 100.0).abs() < TOL_M && (last - 400.0).abs() < TOL_M,
+        "{first} … {last}"
+    );
+    assert_eq!(c1["properties"]["curve_no"], 1);
+    assert_eq!(c1["properties"]["recommended_speed_kmh_min"], 75.0);
+    assert_eq!(
+        c1["properties"]["results"].as_array().map(Vec::len),
+        Some(2)
+    );
+}
+
+#[test]
+fn html_escapes_names_and_colours_curves_by_advisory() {
+    let text =
+        render_with_plan(&sample_report(), &straight_plan(), ReportFormat::Html).expect("html");
+    assert!(text.contains("Test road, &quot;quoted&quot; &amp; &lt;tagged&gt;"));
+    assert!(!text.contains("<tagged>"));
+    assert!(text.contains("<svg"));
+    // Curve 1: advisory (75 < 80) → amber; curve 2: 55 ≤ 80 − 20 → red.
+    assert!(text.contains("stroke=\"#e67e22\""));
+    assert!(text.contains("stroke=\"#c0392b\""));
+    assert_eq!(text.matches("<tr class=\"adv\">").count(), 2);
+}
+
+#[test]
+fn every_format_renders_byte_identically_twice() {
+    let (report, plan) = (sample_report(), straight_plan());
+    for f in [
+        ReportFormat::Json,
+        ReportFormat::Csv,
+        ReportFormat::GeoJson,
+        ReportFormat::Html,
+    ] {
+        assert_eq!(
+            render_with_plan(&report, &plan, f).expect("a"),
+            render_with_plan(&report, &plan, f).expect("b")
+        );
+    }
+}
+
+#[test]
+fn format_names_parse_and_unknown_ones_are_refused() {
+    assert_eq!(
+        "GeoJSON".parse::<ReportFormat>().ok(),
+        Some(ReportFormat::GeoJson)
+    );
+    assert!("pdf".parse::<ReportFormat>().is_err());
+}

@@ -95,7 +95,10 @@ impl AuditStatus {
 
     /// True for the states an audit never leaves.
     pub fn is_final(self) -> bool {
-        matches!(self, AuditStatus::Succeeded | AuditStatus::Failed | AuditStatus::Cancelled)
+        matches!(
+            self,
+            AuditStatus::Succeeded | AuditStatus::Failed | AuditStatus::Cancelled
+        )
     }
 }
 
@@ -262,7 +265,8 @@ const AUDIT_COLUMNS: &str = "id, seq, road_id, request_json, request_sha256, sta
 
 fn audit_from_row(row: &sqlx::sqlite::SqliteRow) -> Result<AuditRow, StoreError> {
     let status: String = row.try_get("status")?;
-    let status = AuditStatus::from_str(&status).map_err(|e| StoreError::Db(sqlx::Error::Decode(e.into())))?;
+    let status = AuditStatus::from_str(&status)
+        .map_err(|e| StoreError::Db(sqlx::Error::Decode(e.into())))?;
     Ok(AuditRow {
         id: row.try_get("id")?,
         seq: row.try_get("seq")?,
@@ -297,7 +301,10 @@ impl Store {
     /// the embedded migrations.
     pub async fn connect(url: &str) -> Result<Store, StoreError> {
         let options = SqliteConnectOptions::from_str(url)
-            .map_err(|source| StoreError::Url { url: url.to_string(), source })?
+            .map_err(|source| StoreError::Url {
+                url: url.to_string(),
+                source,
+            })?
             .create_if_missing(true)
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
@@ -329,7 +336,8 @@ impl Store {
     pub async fn insert_road(&self, road: &NewRoad) -> Result<(), StoreError> {
         let curves = serde_json::to_string(&road.curves).map_err(json_err("roads.curves_json"))?;
         let plan = serde_json::to_string(&road.plan).map_err(json_err("roads.plan_json"))?;
-        let warnings = serde_json::to_string(&road.warnings).map_err(json_err("roads.warnings_json"))?;
+        let warnings =
+            serde_json::to_string(&road.warnings).map_err(json_err("roads.warnings_json"))?;
         sqlx::query(
             "INSERT INTO roads (id, name, length_m, format, content_type, original, sha256, \
              curves_json, plan_json, warnings_json, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -378,27 +386,46 @@ impl Store {
         }))
     }
 
+    /// The curves of a stored road only (cheap: no plan, no original), or `None`.
+    pub async fn road_curves(&self, id: &str) -> Result<Option<Vec<Curve>>, StoreError> {
+        let json: Option<String> = sqlx::query_scalar("SELECT curves_json FROM roads WHERE id = ?")
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await?;
+        json.map(|j| serde_json::from_str(&j).map_err(json_err("roads.curves_json")))
+            .transpose()
+    }
+
     /// The original bytes and Content-Type of a stored road.
-    pub async fn road_original(&self, id: &str) -> Result<Option<(Vec<u8>, Option<String>)>, StoreError> {
+    pub async fn road_original(
+        &self,
+        id: &str,
+    ) -> Result<Option<(Vec<u8>, Option<String>)>, StoreError> {
         let row = sqlx::query("SELECT original, content_type FROM roads WHERE id = ?")
             .bind(id)
             .fetch_optional(&self.pool)
             .await?;
         match row {
-            Some(row) => Ok(Some((row.try_get("original")?, row.try_get("content_type")?))),
+            Some(row) => Ok(Some((
+                row.try_get("original")?,
+                row.try_get("content_type")?,
+            ))),
             None => Ok(None),
         }
     }
 
     /// Number of stored roads.
     pub async fn road_count(&self) -> Result<i64, StoreError> {
-        Ok(sqlx::query_scalar("SELECT COUNT(*) FROM roads").fetch_one(&self.pool).await?)
+        Ok(sqlx::query_scalar("SELECT COUNT(*) FROM roads")
+            .fetch_one(&self.pool)
+            .await?)
     }
 
     /// Stores a custom vehicle; `false` when the id is taken.
     pub async fn insert_vehicle(&self, v: &StoredVehicle) -> Result<bool, StoreError> {
         let params = serde_json::to_string(&v.params).map_err(json_err("vehicles.params_json"))?;
-        let summary = serde_json::to_string(&v.summary).map_err(json_err("vehicles.summary_json"))?;
+        let summary =
+            serde_json::to_string(&v.summary).map_err(json_err("vehicles.summary_json"))?;
         let done = sqlx::query(
             "INSERT INTO vehicles (id, params_json, tir_text, summary_json, created_at) VALUES (?, ?, ?, ?, ?) \
              ON CONFLICT(id) DO NOTHING",
@@ -427,24 +454,32 @@ impl Store {
 
     /// All custom vehicles, by id.
     pub async fn vehicles(&self) -> Result<Vec<StoredVehicle>, StoreError> {
-        let rows = sqlx::query("SELECT id, params_json, tir_text, summary_json, created_at FROM vehicles ORDER BY id")
-            .fetch_all(&self.pool)
-            .await?;
+        let rows = sqlx::query(
+            "SELECT id, params_json, tir_text, summary_json, created_at FROM vehicles ORDER BY id",
+        )
+        .fetch_all(&self.pool)
+        .await?;
         rows.iter().map(Self::vehicle_from_row).collect()
     }
 
     /// One custom vehicle, or `None`.
     pub async fn vehicle(&self, id: &str) -> Result<Option<StoredVehicle>, StoreError> {
-        let row = sqlx::query("SELECT id, params_json, tir_text, summary_json, created_at FROM vehicles WHERE id = ?")
-            .bind(id)
-            .fetch_optional(&self.pool)
-            .await?;
+        let row = sqlx::query(
+            "SELECT id, params_json, tir_text, summary_json, created_at FROM vehicles WHERE id = ?",
+        )
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await?;
         row.as_ref().map(Self::vehicle_from_row).transpose()
     }
 
     /// Queues an audit unless the queue holds `max_queued` audits already, honouring the
     /// idempotency key: one atomic `INSERT … SELECT … WHERE count < max ON CONFLICT DO NOTHING`.
-    pub async fn create_audit(&self, new: &NewAudit, max_queued: u32) -> Result<CreateOutcome, StoreError> {
+    pub async fn create_audit(
+        &self,
+        new: &NewAudit,
+        max_queued: u32,
+    ) -> Result<CreateOutcome, StoreError> {
         let inserted = sqlx::query(
             "INSERT INTO audits (id, road_id, request_json, request_sha256, idempotency_key, status, created_at) \
              SELECT ?, ?, ?, ?, ?, 'queued', ? \
@@ -480,10 +515,12 @@ impl Store {
 
     /// The audit created with this idempotency key, if any.
     pub async fn audit_by_key(&self, key: &str) -> Result<Option<AuditRow>, StoreError> {
-        let row = sqlx::query(&format!("SELECT {AUDIT_COLUMNS} FROM audits WHERE idempotency_key = ?"))
-            .bind(key)
-            .fetch_optional(&self.pool)
-            .await?;
+        let row = sqlx::query(&format!(
+            "SELECT {AUDIT_COLUMNS} FROM audits WHERE idempotency_key = ?"
+        ))
+        .bind(key)
+        .fetch_optional(&self.pool)
+        .await?;
         row.as_ref().map(audit_from_row).transpose()
     }
 
@@ -498,11 +535,13 @@ impl Store {
 
     /// The stored report JSON of a succeeded audit.
     pub async fn audit_report_json(&self, id: &str) -> Result<Option<String>, StoreError> {
-        Ok(sqlx::query_scalar("SELECT report_json FROM audits WHERE id = ?")
-            .bind(id)
-            .fetch_optional(&self.pool)
-            .await?
-            .flatten())
+        Ok(
+            sqlx::query_scalar("SELECT report_json FROM audits WHERE id = ?")
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?
+                .flatten(),
+        )
     }
 
     /// Claims the oldest queued audit (FIFO by `seq`) for a worker: status → running,
@@ -533,7 +572,12 @@ impl Store {
     /// Stores a finished audit: the report and one row per curve × vehicle × condition, and
     /// status → succeeded, in ONE transaction. Returns `false` (and writes nothing) when the
     /// audit is no longer `running` (cancelled meanwhile).
-    pub async fn finish_success(&self, id: &str, road_id: &str, report: &AuditReport) -> Result<bool, StoreError> {
+    pub async fn finish_success(
+        &self,
+        id: &str,
+        road_id: &str,
+        report: &AuditReport,
+    ) -> Result<bool, StoreError> {
         let report_json = serde_json::to_string(report).map_err(json_err("audits.report_json"))?;
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
@@ -551,7 +595,8 @@ impl Store {
         }
         for curve in &report.curves {
             for result in &curve.results {
-                let result_json = serde_json::to_string(result).map_err(json_err("curve_results.result_json"))?;
+                let result_json =
+                    serde_json::to_string(result).map_err(json_err("curve_results.result_json"))?;
                 let criterion = serde_json::to_value(result.governing_criterion)
                     .ok()
                     .and_then(|v| v.as_str().map(str::to_string))
@@ -603,18 +648,21 @@ impl Store {
     /// Puts audits left `running` (by a process that died or shut down) back in the queue,
     /// keeping their place (`seq`). Returns how many.
     pub async fn requeue_running(&self) -> Result<u64, StoreError> {
-        let done = sqlx::query("UPDATE audits SET status = 'queued', done = 0 WHERE status = 'running'")
-            .execute(&self.pool)
-            .await?;
+        let done =
+            sqlx::query("UPDATE audits SET status = 'queued', done = 0 WHERE status = 'running'")
+                .execute(&self.pool)
+                .await?;
         Ok(done.rows_affected())
     }
 
     /// Puts one running audit back in the queue (graceful shutdown of its worker).
     pub async fn requeue(&self, id: &str) -> Result<(), StoreError> {
-        sqlx::query("UPDATE audits SET status = 'queued', done = 0 WHERE id = ? AND status = 'running'")
-            .bind(id)
-            .execute(&self.pool)
-            .await?;
+        sqlx::query(
+            "UPDATE audits SET status = 'queued', done = 0 WHERE id = ? AND status = 'running'",
+        )
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
         Ok(())
     }
 
@@ -638,10 +686,12 @@ impl Store {
 
     /// Number of stored result rows of one audit.
     pub async fn result_count(&self, audit_id: &str) -> Result<i64, StoreError> {
-        Ok(sqlx::query_scalar("SELECT COUNT(*) FROM curve_results WHERE audit_id = ?")
-            .bind(audit_id)
-            .fetch_one(&self.pool)
-            .await?)
+        Ok(
+            sqlx::query_scalar("SELECT COUNT(*) FROM curve_results WHERE audit_id = ?")
+                .bind(audit_id)
+                .fetch_one(&self.pool)
+                .await?,
+        )
     }
 
     /// The results for one curve from the latest succeeded audit of the road, optionally
@@ -660,7 +710,9 @@ impl Store {
         .bind(road_id)
         .fetch_optional(&self.pool)
         .await?;
-        let Some(audit_id) = audit_id else { return Ok(None) };
+        let Some(audit_id) = audit_id else {
+            return Ok(None);
+        };
         let rows = sqlx::query(
             "SELECT vehicle, condition, result_json FROM curve_results \
              WHERE audit_id = ? AND curve_no = ? AND (? IS NULL OR vehicle = ?) AND (? IS NULL OR condition = ?) \

@@ -1,28 +1,30 @@
 //! Exploration (temporary).
 use dvres::audit::*;
-use dvres::driver::SpeedMode;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 #[test]
 fn probe() {
-    let text = std::fs::read("../../road-samples/g31.json").expect("g31");
-    let road = dvres::road::import(&text, Some("application/json")).expect("road").road;
-    let curve = road.curves()[0].clone();
-    eprintln!("{curve:?}");
-    let v = dvres::vehicle::classes::builtin("suv").expect("suv");
+    let file = std::env::var("ROAD").unwrap_or("../../road-samples/g31.json".into());
+    let text = std::fs::read(&file).expect("road file");
+    let road = dvres::road::import(&text, None).expect("road").road;
     let opts = AuditOptions::default();
-    for speed in [80.0, 120.0] {
-        let t0 = Instant::now();
-        let surf = ConditionSurface::new(&road, Condition::Dry);
-        let run = simulate_curve(&v, &surf, &curve, SpeedMode::Constant { target_speed_mps: speed / 3.6 }, speed / 3.6, &opts);
-        match run {
-            Ok(r) => {
-                let ev = evaluate_run(&r.telemetry, &surf, &curve, v.width_m(), speed);
-                eprintln!("{speed}: {:?} rows {} {:?} demand {:.4} took {:?}", r.telemetry.termination, r.telemetry.len(), ev.metrics, ev.friction_demand_mean, t0.elapsed());
-                let t = &r.telemetry;
-                for i in (0..t.len()).step_by(100) { eprintln!("  s {:.1} v {:.2} off {:.3} ay {:.2} sw {:.1} ltr {:.3}", t.station_m[i], t.speed_mps[i], t.lateral_offset_m[i], t.ay_mps2[i], t.steer_wheel_deg[i], t.ltr[i]); }
+    let cancel = AtomicBool::new(false);
+    let vehs = std::env::var("VEH").unwrap_or("suv,sedan,bus,truck,heavy_duty".into());
+    let conds = std::env::var("COND").unwrap_or("dry,icy".into());
+    for curve in road.curves() {
+        eprintln!("curve {} R {:.0} e {:.3}", curve.curve_no, curve.min_radius_m, curve.superelevation);
+        for veh in vehs.split(',') {
+            for cond in conds.split(',') {
+                let cond: Condition = cond.parse().unwrap();
+                let v = dvres::vehicle::classes::builtin(veh).expect("veh");
+                let t0 = Instant::now();
+                let r = audit_cell(&road, curve, &v, cond, &opts, &|| {}, &cancel);
+                match r {
+                    Ok(r) => eprintln!("{veh} {cond}: rec {} {:?} {:?} pm {:?} {:?} runs {} took {:?}\n   posted dev {:?} out {:?}", r.recommended_speed_kmh, r.governing_criterion, r.limits, r.point_mass_speed_kmh.map(|v| v.round()), r.consistency, r.runs, t0.elapsed(), r.at_posted_speed.as_ref().map(|m| m.lateral_deviation_max_m), r.at_posted_speed.as_ref().map(|m| m.outcome)),
+                    Err(e) => eprintln!("{veh} {cond}: {e}"),
+                }
             }
-            Err(e) => eprintln!("{speed}: {e}"),
         }
     }
 }

@@ -356,3 +356,13 @@ fn one_forces_call_costs_well_under_two_microseconds() {
     let g = tire.forces_xy(&inputs(7));
     assert_eq!((f.fx_n, f.fy_n, g.mz_nm), (g.fx_n, g.fy_n, 0.0));
 }
+
+#[test]
+fn a_magic_formula_tire_round_trips_through_json_unchanged() {
+    let model = TireModel::MagicFormula(suv());
+    let json = serde_json::to_string(&model).expect("serialises");
+    let back: TireModel = serde_json::from_str(&json).expect("deserialises");
+    assert_eq!(back, model);
+    let i = input(FNOMIN_N, 0.04, 0.03, 0.7);
+    assert_eq!(back.forces(&i), model.forces(&i));
+}

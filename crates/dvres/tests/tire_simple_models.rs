@@ -182,3 +182,18 @@ fn simple_models_round_trip_through_json() {
             .expect("defaults fill the rest");
     assert_eq!(from_text.cornering_stiffness_npr(1000.0), 50_000.0);
 }
+
+#[test]
+fn invalid_simple_tire_parameters_are_rejected_by_name() {
+    let bad: TireModel = serde_json::from_str(r#"{"model":"linear","cornering_stiffness_npr":-5}"#)
+        .expect("syntactically valid");
+    let err = bad.validate().expect_err("negative stiffness");
+    assert!(err.to_string().contains("cornering_stiffness_npr"), "{err}");
+    let bad: TireModel =
+        serde_json::from_str(r#"{"model":"brush","carcass":{"unloaded_radius_m":0.0}}"#)
+            .expect("syntactically valid");
+    assert!(bad.validate().is_err());
+    assert!(TireModel::Burckhardt(BurckhardtTire::default())
+        .validate()
+        .is_ok());
+}

@@ -289,3 +289,31 @@ fn builtin_tires_have_the_documented_nominal_figures() {
         car.cornering_stiffness_npr(3843.0)
     );
 }
+
+#[test]
+fn an_mf61_file_uses_pky4_and_takes_the_relaxation_length_from_lateral_stiffness() {
+    const TOL_REL: f64 = 1e-9;
+    let text = MINIMAL
+        .replace("\"PAC2002\"", "'MF_61'")
+        .replace("PKY2 = 2", "PKY2 = 2\nPKY4 = 1.8")
+        .replace(
+            "[VERTICAL]",
+            "[STRUCTURAL]\nLATERAL_STIFFNESS = 150000\n[VERTICAL]",
+        );
+    let tire = Pac2002::from_tir_str(&text).expect("parses");
+    // Ky = PKY1·Fz0·sin(PKY4·atan(Fz/(PKY2·Fz0))) at Fz = Fz0
+    let ky = 15.0 * 4000.0 * (1.8 * 0.5f64.atan()).sin();
+    let c = tire.cornering_stiffness_npr(4000.0);
+    assert!((c - ky).abs() / ky < TOL_REL, "{c} vs {ky}");
+    // no PTY1/PTY2: σα = Ky/C_Fy
+    let sigma = tire.relaxation_length_m(4000.0);
+    assert!((sigma - ky / 150_000.0).abs() < TOL_REL, "{sigma}");
+    // FITTYP alone also selects the family; an unknown FITTYP is rejected with its line
+    let by_fittyp = MINIMAL.replace("property_file_format = \"PAC2002\"", "FITTYP = 61");
+    assert!(Pac2002::from_tir_str(&by_fittyp).is_ok());
+    let bad = MINIMAL.replace("property_file_format = \"PAC2002\"", "FITTYP = 7");
+    assert!(matches!(
+        Pac2002::from_tir_str(&bad),
+        Err(TireError::UnsupportedFormat { line: 7, .. })
+    ));
+}

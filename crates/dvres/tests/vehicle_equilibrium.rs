@@ -1,18 +1,43 @@
 //! Static equilibrium of the full vehicle: the body starts at rest on its preloaded springs,
 //! so the wheel loads must sum to m·g·cos(grade) and split between the axles as statics say.
+//!
+//! The classes' tires are replaced by linear tires with the same carcass (radius, vertical
+//! stiffness and damping): the PAC2002 files carry ply-steer / conicity offsets (SHY, SVY,
+//! SVX) that push on a stopped vehicle while the formula fades its slip response below
+//! VXLOW, so the vehicle creeps — real for the tire file, but not what this test is about.
 
 use dvres::road::PlaneSurface;
 use dvres::sim::{Integrator, IntegratorKind};
 use dvres::units::G_MPS2;
 use dvres::vehicle::body::{FullModel, FullWork};
-use dvres::vehicle::classes;
+use dvres::tire::{CarcassParams, LinearTire};
+use dvres::vehicle::{classes, TireSpec, Vehicle};
+
+/// The class `id` with linear tires of the same carcass.
+fn class_with_linear_tires(id: &str) -> Vehicle {
+    let mf = classes::builtin(id).expect("built-in class");
+    let t = mf.tire_model();
+    let mut p = mf.params().clone();
+    p.tire = TireSpec::Linear(LinearTire {
+        carcass: CarcassParams {
+            unloaded_radius_m: t.unloaded_radius_m(),
+            vertical_stiffness_npm: t.vertical_stiffness_npm(),
+            vertical_damping_nspm: t.vertical_damping_nspm(),
+            relaxation_length_m: t.relaxation_length_m(t.nominal_load_n()),
+            nominal_load_n: t.nominal_load_n(),
+        },
+        cornering_stiffness_npr: t.cornering_stiffness_npr(t.nominal_load_n()),
+        ..LinearTire::default()
+    });
+    Vehicle::from_params(p, None).expect("valid vehicle")
+}
 
 /// Relative tolerance on the wheel-load sum and the axle split (DESIGN: 0.1 %).
 const TOL_REL: f64 = 0.001;
 
 /// Settles `id` at rest on `road` (brakes on) and returns (Σ Fz, per-axle Fz).
 fn settle(id: &str, road: &PlaneSurface) -> (f64, Vec<f64>) {
-    let v = classes::builtin(id).expect("built-in class");
+    let v = class_with_linear_tires(id);
     let mut model = FullModel::new(&v, road);
     let mut x = model.initial_state(10.0, 0.0, 0.0);
     let mut work = FullWork::new(&v, 10.0);
@@ -29,14 +54,13 @@ fn settle(id: &str, road: &PlaneSurface) -> (f64, Vec<f64>) {
     for (k, t) in work.tires.iter().enumerate() {
         axle[v.tire_slot(k).0] += t.fz_n;
     }
-    for t in &work.tires { eprintln!("{id}: fz {:.1} fx {:.2} fy {:.2} a {:.2e} k {:.2e}", t.fz_n, t.fx_n, t.fy_n, t.alpha_rad, t.kappa); }
     (axle.iter().sum(), axle)
 }
 
 #[test]
 fn wheel_loads_sum_to_the_weight_and_split_as_statics_on_a_flat_road() {
     for id in ["sedan", "suv", "bus"] {
-        let v = classes::builtin(id).expect("class");
+        let v = class_with_linear_tires(id);
         let (sum, axle) = settle(id, &PlaneSurface::default());
         let w = v.mass_kg() * G_MPS2;
         assert!((sum / w - 1.0).abs() < TOL_REL, "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N");
@@ -49,7 +73,7 @@ fn wheel_loads_sum_to_the_weight_and_split_as_statics_on_a_flat_road() {
 #[test]
 fn multi_axle_loads_match_the_vehicle_static_split() {
     for id in ["truck", "heavy_duty"] {
-        let v = classes::builtin(id).expect("class");
+        let v = class_with_linear_tires(id);
         let (sum, axle) = settle(id, &PlaneSurface::default());
         let w = v.mass_kg() * G_MPS2;
         assert!((sum / w - 1.0).abs() < TOL_REL, "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N");
@@ -70,7 +94,7 @@ fn on_a_graded_and_cross_sloped_road_the_loads_sum_to_m_g_cos_grade() {
         ..PlaneSurface::default()
     };
     for id in ["suv", "truck"] {
-        let v = classes::builtin(id).expect("class");
+        let v = class_with_linear_tires(id);
         let (sum, _) = settle(id, &road);
         // The plane's normal makes cos(θ) = 1/√(1 + grade² + cross_slope²) with the vertical.
         let cos_t = 1.0 / (1.0 + road.grade * road.grade + road.cross_slope * road.cross_slope).sqrt();

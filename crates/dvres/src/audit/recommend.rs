@@ -90,13 +90,15 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
         }
     };
 
-    // Rollover: ltr_max ≥ ltr_limit; guess from the static threshold.
+    // Rollover: the largest |LTR| of the vehicle or of any one axle ≥ ltr_limit (an axle's
+    // wheels lift first on a multi-axle vehicle); guess from the static threshold.
     let roll_guess = 0.9 * speed_for_demand(inp.ltr_limit * inp.rollover_threshold_g);
     let ltr_limit = inp.ltr_limit;
     let rollover = find_limit(
         cache,
         &|_, ev| {
-            let margin = ev.metrics.ltr_max - ltr_limit;
+            let ltr = ev.metrics.ltr_max_per_axle.iter().copied().fold(ev.metrics.ltr_max, f64::max);
+            let margin = ltr - ltr_limit;
             Verdict { fails: margin >= 0.0 || ev.metrics.outcome == Outcome::Rollover, margin }
         },
         roll_guess,

@@ -301,8 +301,8 @@ impl Road {
     #[inline]
     fn frame(&self, s_m: f64) -> Frame {
         let n = self.x.len();
-        if s_m <= self.start_m || s_m >= self.end_m {
-            let i = if s_m <= self.start_m { 0 } else { n - 1 };
+        if s_m < self.start_m || s_m > self.end_m {
+            let i = if s_m < self.start_m { 0 } else { n - 1 };
             let ds = s_m - (self.start_m + i as f64 * self.ds_m);
             return Frame {
                 x: self.x[i] + ds * self.cos_h[i],
@@ -322,8 +322,14 @@ impl Road {
         let h11 = t3 - t2;
         let x = h00 * self.x[i] + h10 * h * self.cos_h[i] + h01 * self.x[i + 1] + h11 * h * self.cos_h[i + 1];
         let y = h00 * self.y[i] + h10 * h * self.sin_h[i] + h01 * self.y[i + 1] + h11 * h * self.sin_h[i + 1];
-        let tx = self.cos_h[i] + t * (self.cos_h[i + 1] - self.cos_h[i]);
-        let ty = self.sin_h[i] + t * (self.sin_h[i + 1] - self.sin_h[i]);
+        // Tangent = derivative of the Hermite position, so the projection is exactly
+        // orthogonal to the curve it measures distance to.
+        let d00 = (6.0 * t2 - 6.0 * t) / h;
+        let d10 = 3.0 * t2 - 4.0 * t + 1.0;
+        let d01 = -d00;
+        let d11 = 3.0 * t2 - 2.0 * t;
+        let tx = d00 * self.x[i] + d10 * self.cos_h[i] + d01 * self.x[i + 1] + d11 * self.cos_h[i + 1];
+        let ty = d00 * self.y[i] + d10 * self.sin_h[i] + d01 * self.y[i + 1] + d11 * self.sin_h[i + 1];
         let inv = 1.0 / (tx * tx + ty * ty).sqrt();
         let kappa = self.kappa[i] + t * (self.kappa[i + 1] - self.kappa[i]);
         Frame { x, y, tx: tx * inv, ty: ty * inv, kappa }
@@ -378,16 +384,21 @@ impl Road {
     /// Newton from the hint; if it fails (sharp curve, point beyond the centre of curvature,
     /// a hint far away), a local scan of ±100 m, then a scan of the whole road.
     pub fn project(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> (f64, f64) {
+        // Newton is trusted when it converges near the hint with a plausible offset; a wheel
+        // moves far less than MAX_NEWTON_TRAVEL_M between two evaluations.
         const MAX_GOOD_OFFSET_M: f64 = 50.0;
+        const MAX_NEWTON_TRAVEL_M: f64 = 50.0;
+        // A local scan's best point farther than this triggers a scan of the whole road.
+        const LOCAL_SCAN_ACCEPT_M: f64 = 25.0;
         let hint = if station_hint_m.is_finite() { station_hint_m } else { self.start_m };
         let (s, d, ok) = self.newton(x_m, y_m, hint);
-        if ok && d.abs() < MAX_GOOD_OFFSET_M && (s - hint).abs() < 200.0 {
+        if ok && d.abs() < MAX_GOOD_OFFSET_M && (s - hint).abs() < MAX_NEWTON_TRAVEL_M {
             return (s, d);
         }
         let lo = self.start_m - 200.0;
         let hi = self.end_m + 200.0;
         let (mut s_best, mut d2) = self.scan(x_m, y_m, (hint - 100.0).max(lo), (hint + 100.0).min(hi), 1.0);
-        if d2 > 100.0f64.powi(2) {
+        if d2 > LOCAL_SCAN_ACCEPT_M * LOCAL_SCAN_ACCEPT_M {
             (s_best, d2) = self.scan(x_m, y_m, lo, hi, 5.0);
             let (s_fine, d2_fine) = self.scan(x_m, y_m, s_best - 5.0, s_best + 5.0, 0.25);
             if d2_fine < d2 {
@@ -420,8 +431,8 @@ impl Surface for Road {
 
     fn centerline(&self, station_m: f64) -> CenterlinePoint {
         let n = self.x.len();
-        if !(station_m > self.start_m && station_m < self.end_m) {
-            let i = if station_m >= self.end_m { n - 1 } else { 0 };
+        if !(station_m >= self.start_m && station_m <= self.end_m) {
+            let i = if station_m > self.end_m { n - 1 } else { 0 };
             let s_node = self.start_m + i as f64 * self.ds_m;
             let ds = if station_m.is_finite() { station_m - s_node } else { 0.0 };
             return CenterlinePoint {
@@ -461,7 +472,7 @@ impl Surface for Road {
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
         let (s, d) = self.project(x_m, y_m, station_hint_m);
         let n = self.x.len();
-        let (z, cs, g, c, sn, fl, fr) = if s > self.start_m && s < self.end_m {
+        let (z, cs, g, c, sn, fl, fr) = if s >= self.start_m && s <= self.end_m {
             let (i, t) = self.locate(s);
             let u = t * self.ds_m;
             let dg = self.grade[i + 1] - self.grade[i];
@@ -478,7 +489,7 @@ impl Surface for Road {
                 Self::lerp(&self.friction_right, i, t),
             )
         } else {
-            let i = if s >= self.end_m { n - 1 } else { 0 };
+            let i = if s > self.end_m { n - 1 } else { 0 };
             (
                 self.z[i],
                 self.cross_slope[i],

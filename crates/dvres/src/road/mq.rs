@@ -2,11 +2,13 @@
 //!
 //! Each channel (curvature, cross slope, grade, friction, lane width) is a list of samples
 //! `(s_j, y_j)` at stations of its own. Seed 002 eq. 1 / 3 writes the interpolant as
-//! `F(s) = Σ_j a_j·√((s − s_j)² + R²)`; we add a linear polynomial `b₀ + b₁·s` with the usual
-//! side conditions `Σ a_j = 0`, `Σ a_j·s_j = 0` (augmented MQ). Without it a pure MQ sum does
-//! not even reproduce a constant between two samples (a 0.7 friction channel sampled at both
-//! ends would sag to 0.65 in the middle); with it constants and linear ramps (clothoid
-//! curvature!) are reproduced exactly, and `R → 0` tends to piecewise-linear interpolation.
+//! `F(s) = Σ_j a_j·√((s − s_j)² + R²)`; we add a polynomial `p(s)` with the usual side
+//! conditions `Σ a_j·s_j^k = 0` (augmented MQ): cubic for windows of six samples or more,
+//! linear below. Without it a pure MQ sum does not even reproduce a constant between two
+//! samples (a 0.7 friction channel sampled at both ends would sag to 0.65 in the middle);
+//! with it constants and linear ramps (clothoid curvature!) are reproduced exactly, and the
+//! cubic part keeps the accuracy up near a channel's ends, where an MQ sum alone degrades
+//! (the first interval's error on a sampled sine drops from 2·10⁻³ to the interior level).
 //!
 //! **Windowing.** A 100 km road sampled every 5 m has 20 000 samples: one dense MQ system
 //! would be hopeless (O(n³), condition number exploding with n). We solve windows of
@@ -25,6 +27,10 @@
 //! both accurate (Hardy's c ≈ spacing rule) and well conditioned. A user value
 //! (`shape_parameter_m`) overrides the estimate and is used unbounded.
 //!
+//! **Channel ends.** With no data beyond the end, MQ is least accurate in the last
+//! intervals; the three end intervals on either side use the cubic through the four end
+//! samples instead (continuous with MQ at the fourth sample, which both interpolate).
+//!
 //! **Steps.** A tangent running straight into an arc (no spiral) is a step in curvature; any
 //! smooth interpolant overshoots it (Gibbs), and an overshoot in curvature is a radius
 //! smaller than surveyed — a wrong number on the safe side of nothing. So in every interval
@@ -33,8 +39,10 @@
 //! `[min(y_j, y_{j+1}), max(y_j, y_{j+1})]`; so is every interval between two equal samples
 //! (a plateau: the arc of a curve, a constant superelevation — survey files mark constants
 //! by repeating the value). Bound: **zero overshoot on monotone data and on plateaus**
-//! (tested to 1e-12); only around genuine local extrema of the data may F leave the range of
-//! its neighbouring samples, as the true function does.
+//! (tested to 1e-12). Around local extrema of the data, F is kept within the range of the
+//! four nearest samples: a friction minimum or a crest of cross slope is never exaggerated
+//! (a smooth peak between samples is then cut at its highest sample, an error bounded by
+//! linear interpolation's h²/8·|f''| — negligible at survey spacings).
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -82,7 +90,7 @@ pub fn eq5_shape_parameter_m(stations_m: &[f64]) -> f64 {
     r2.max(0.0).sqrt()
 }
 
-/// One solved MQ window: `F(s) = Σ a_j √((s − s_j)² + R²) + b₀ + b₁ (s − s_c)`.
+/// One solved MQ window: `F(s) = Σ a_j √((s − s_j)² + R²) + p(u)`, `u = (s − s_c)/half_width`.
 #[derive(Debug, Clone)]
 struct MqWindow {
     first: usize,
@@ -90,8 +98,10 @@ struct MqWindow {
     center_m: f64,
     shape2_m2: f64,
     coeffs: Vec<f64>,
-    b0: f64,
-    b1: f64,
+    /// Polynomial coefficients in the scaled abscissa `u = (s − s_c)/half_width`.
+    poly: [f64; 4],
+    poly_terms: usize,
+    inv_half_width_m: f64,
 }
 
 impl MqWindow {
@@ -112,7 +122,12 @@ impl MqWindow {
             None => eq5_shape_parameter_m(xs).clamp(0.5 * mean_spacing, mean_spacing),
         };
         let shape2_m2 = shape_m * shape_m;
-        let m = n + 2;
+        // Cubic polynomial part when the window has room for it (better near the ends of a
+        // channel, where an MQ sum alone loses accuracy), linear otherwise.
+        let poly_terms = if n >= 6 { 4 } else { 2 };
+        let half_width = (0.5 * (xs[n - 1] - xs[0])).max(f64::MIN_POSITIVE);
+        let inv_half_width_m = 1.0 / half_width;
+        let m = n + poly_terms;
         let mut a = DMatrix::<f64>::zeros(m, m);
         let mut rhs = DVector::<f64>::zeros(m);
         for i in 0..n {
@@ -120,11 +135,13 @@ impl MqWindow {
                 let d = xs[i] - xs[j];
                 a[(i, j)] = (d * d + shape2_m2).sqrt();
             }
-            let u = xs[i] - center_m;
-            a[(i, n)] = 1.0;
-            a[(i, n + 1)] = u;
-            a[(n, i)] = 1.0;
-            a[(n + 1, i)] = u;
+            let u = (xs[i] - center_m) * inv_half_width_m;
+            let mut p = 1.0;
+            for t in 0..poly_terms {
+                a[(i, n + t)] = p;
+                a[(n + t, i)] = p;
+                p *= u;
+            }
             rhs[i] = ys[i];
         }
         let sol = a.lu().solve(&rhs).ok_or_else(|| {
@@ -139,20 +156,29 @@ impl MqWindow {
                 "ill-conditioned MQ system for samples {first}..{last}"
             )));
         }
+        let mut poly = [0.0; 4];
+        poly[..poly_terms].copy_from_slice(&sol.as_slice()[n..]);
         Ok(Self {
             first,
             last,
             center_m,
             shape2_m2,
             coeffs: sol.as_slice()[..n].to_vec(),
-            b0: sol[n],
-            b1: sol[n + 1],
+            poly,
+            poly_terms,
+            inv_half_width_m,
         })
     }
 
     #[inline]
     fn eval(&self, stations: &[f64], s_m: f64) -> f64 {
-        let mut f = self.b0 + self.b1 * (s_m - self.center_m);
+        let u = (s_m - self.center_m) * self.inv_half_width_m;
+        let p = &self.poly;
+        let mut f = if self.poly_terms == 4 {
+            p[0] + u * (p[1] + u * (p[2] + u * p[3]))
+        } else {
+            p[0] + u * p[1]
+        };
         for (a, &x) in self.coeffs.iter().zip(&stations[self.first..=self.last]) {
             let d = s_m - x;
             f += a * (d * d + self.shape2_m2).sqrt();
@@ -235,11 +261,19 @@ impl Interpolant {
             let t = (s_m - xs[j]) / (xs[j + 1] - xs[j]);
             return y0 + t * (y1 - y0);
         }
-        let f = self.mq_value(s_m);
+        // MQ loses accuracy in the last three intervals at either end of a channel (no data
+        // beyond the end); there the cubic through the four end samples is used instead.
+        let f = if n >= 6 && (j < END_INTERVALS || j + 1 + END_INTERVALS >= n) {
+            let k0 = if j < END_INTERVALS { 0 } else { n - 4 };
+            lagrange4(&xs[k0..k0 + 4], &ys[k0..k0 + 4], s_m)
+        } else {
+            self.mq_value(s_m)
+        };
         if y0 == y1 || self.locally_monotone(j) {
             f.clamp(y0.min(y1), y0.max(y1))
         } else {
-            f
+            let (lo, hi) = self.neighbour_range(j);
+            f.clamp(lo, hi)
         }
     }
 
@@ -256,6 +290,12 @@ impl Interpolant {
             }
         }
         self.windows[k].eval(&self.stations_m, s_m)
+    }
+
+    fn neighbour_range(&self, j: usize) -> (f64, f64) {
+        let ys = &self.values;
+        let w = &ys[j.saturating_sub(1)..=(j + 2).min(ys.len() - 1)];
+        w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
     }
 
     fn locally_monotone(&self, j: usize) -> bool {
@@ -284,6 +324,24 @@ impl Interpolant {
     pub fn shape_parameters_m(&self) -> Vec<f64> {
         self.windows.iter().map(|w| w.shape2_m2.sqrt()).collect()
     }
+}
+
+/// Intervals at each end of a channel evaluated by the end cubic instead of MQ.
+const END_INTERVALS: usize = 3;
+
+/// The cubic through four points, at `s`.
+fn lagrange4(xs: &[f64], ys: &[f64], s: f64) -> f64 {
+    let mut f = 0.0;
+    for i in 0..4 {
+        let mut w = 1.0;
+        for j in 0..4 {
+            if i != j {
+                w *= (s - xs[j]) / (xs[i] - xs[j]);
+            }
+        }
+        f += w * ys[i];
+    }
+    f
 }
 
 /// First sample index of every window: steps of `WINDOW − OVERLAP`, the last aligned to the end.

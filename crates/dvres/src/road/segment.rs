@@ -177,7 +177,8 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
     extents
         .iter()
         .enumerate()
-        .map(|(no, &(sign, a, b))| {
+        .map(|(no, &(sign, a0, b0))| {
+            let (mut a, mut b) = (a0, b0);
             // Arc runs: plateaus of |κ̃|.
             let is_arc = |i: usize| {
                 let lo = i.saturating_sub(half_w).max(a);
@@ -234,6 +235,17 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
                 (Some(f), Some(l)) => (f.0, l.1),
                 _ => (sharp_i, sharp_i),
             };
+            // Tangent points: extrapolate the transitions' curvature ramps to zero (a
+            // clothoid's curvature is linear in s). Survey noise on the tangents would
+            // otherwise drag the ends outward; only ever shrinks the hysteresis extent.
+            let k_entry = k[arc_a] * sign;
+            let k_exit = k[arc_b] * sign;
+            if let Some(i0) = ramp_zero(&k, sign, a, arc_a, k_entry, true) {
+                a = i0;
+            }
+            if let Some(i1) = ramp_zero(&k, sign, arc_b, b, k_exit, false) {
+                b = i1;
+            }
             let arc_length_m: f64 = arcs.iter().map(|&(j0, j1)| (j1 - j0) as f64 * ds).sum();
             let superelevation = cs[sharp_i] * sign;
             let adverse = (arc_a..=arc_b).any(|i| cs[i] * sign < 0.0);
@@ -266,6 +278,37 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
             }
         })
         .collect()
+}
+
+/// Where the linear fit of the curvature ramp between 25 % and 75 % of `k_ref` reaches
+/// zero, as a grid index within `[lo, hi]` (entry: rising toward `hi`; exit: falling from `lo`).
+fn ramp_zero(k: &[f64], sign: f64, lo: usize, hi: usize, k_ref: f64, entry: bool) -> Option<usize> {
+    if hi <= lo + 2 || k_ref <= 0.0 {
+        return None;
+    }
+    let v = |i: usize| k[i] * sign;
+    // Walk from the arc toward the tangent: first below 75 %, then below 25 %.
+    let idx: Vec<usize> = if entry { (lo..=hi).rev().collect() } else { (lo..=hi).collect() };
+    let p75 = idx.iter().position(|&i| v(i) < 0.75 * k_ref)?;
+    let p25 = idx.iter().skip(p75).position(|&i| v(i) < 0.25 * k_ref)? + p75;
+    if p25 <= p75 + 1 {
+        return None;
+    }
+    let pts = &idx[p75..=p25];
+    let n = pts.len() as f64;
+    let xm = pts.iter().map(|&i| i as f64).sum::<f64>() / n;
+    let ym = pts.iter().map(|&i| v(i)).sum::<f64>() / n;
+    let sxy: f64 = pts.iter().map(|&i| (i as f64 - xm) * (v(i) - ym)).sum();
+    let sxx: f64 = pts.iter().map(|&i| (i as f64 - xm).powi(2)).sum();
+    if sxx <= 0.0 || sxy == 0.0 {
+        return None;
+    }
+    let zero = xm - ym * sxx / sxy;
+    if !zero.is_finite() {
+        return None;
+    }
+    let z = zero.round().clamp(lo as f64, hi as f64) as usize;
+    Some(if entry { z.clamp(lo, idx[p25]) } else { z.clamp(idx[p25], hi) })
 }
 
 /// IRI (mean of both tracks, m/km) and estimated ISO 8608 class over `[from, to]`.

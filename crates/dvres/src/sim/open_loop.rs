@@ -12,8 +12,9 @@
 //! interpolation, held beyond both ends).
 //!
 //! Speed: `hold` keeps the speed of the first observation, `target` follows a speed signal
-//! (m/s), both through a PI on the longitudinal acceleration turned into drive or brake
-//! torque (`τ = (m·(k_p·e + k_i·∫e) + ½ρCdA·v² + f_r·m·g)·R0`), and `coast` applies no torque.
+//! (m/s), both through a PI with the target's rate as feed-forward, on the longitudinal
+//! acceleration turned into drive or brake torque
+//! (`τ = (m·(v̇_ref + k_p·e + k_i·∫e) + ½ρCdA·v² + f_r·m·g)·R0`), and `coast` applies no torque.
 
 use serde::{Deserialize, Serialize};
 
@@ -264,17 +265,22 @@ impl OpenLoop {
 impl Controller for OpenLoop {
     fn command(&mut self, obs: &Observation, _road: &dyn Surface, dt_s: f64) -> Command {
         let steer = self.spec.steer_wheel_deg.value(obs.t_s).to_radians();
+        // Target speed and its rate (feed-forward, so a ramp is not followed with a lag the
+        // integral would then overshoot).
         let target = match &self.spec.speed {
             SpeedInput::Coast => None,
-            SpeedInput::Hold => Some(*self.hold_speed_mps.get_or_insert(obs.speed_mps)),
-            SpeedInput::Target { signal } => Some(signal.value(obs.t_s)),
+            SpeedInput::Hold => Some((*self.hold_speed_mps.get_or_insert(obs.speed_mps), 0.0)),
+            SpeedInput::Target { signal } => {
+                let v0 = signal.value(obs.t_s);
+                Some((v0, (signal.value(obs.t_s + dt_s) - v0) / dt_s.max(1e-6)))
+            }
         };
         let (drive, brake) = match target {
             None => (0.0, 0.0),
-            Some(v_ref) => {
+            Some((v_ref, a_ref)) => {
                 let e = v_ref - obs.speed_mps;
                 self.integral = (self.integral + e * dt_s).clamp(-20.0, 20.0);
-                let a_cmd = self.spec.kp_per_s * e + self.spec.ki_per_s2 * self.integral;
+                let a_cmd = a_ref + self.spec.kp_per_s * e + self.spec.ki_per_s2 * self.integral;
                 let v = obs.speed_mps;
                 let f = self.mass_kg * a_cmd
                     + self.drag_half_rho_cda * v * v.abs()

@@ -65,7 +65,8 @@ struct Kin {
 }
 
 trait Plant: System {
-    fn set_controls(&mut self, cmd: &Command, speed_mps: f64);
+    /// Holds new controls; `work` holds the evaluation at this instant (for slow updates).
+    fn set_controls(&mut self, cmd: &Command, speed_mps: f64, work: &Self::Work);
     fn kin(&self, state: &[f64], work: &Self::Work) -> Kin;
     /// Appends this row's LTR and tire channels.
     fn push_tires(&self, work: &Self::Work, kin: &Kin, tel: &mut Telemetry);
@@ -73,8 +74,9 @@ trait Plant: System {
 }
 
 impl Plant for FullModel<'_> {
-    fn set_controls(&mut self, cmd: &Command, speed_mps: f64) {
+    fn set_controls(&mut self, cmd: &Command, speed_mps: f64, work: &FullWork) {
         FullModel::set_controls(self, cmd.steer_wheel_rad, cmd.drive_torque_nm, cmd.brake_torque_nm, speed_mps);
+        self.update_relaxation(work);
     }
     fn kin(&self, x: &[f64], w: &FullWork) -> Kin {
         let uq = UnitQuaternion::new_normalize(Quaternion::new(x[6], x[3], x[4], x[5]));
@@ -90,8 +92,8 @@ impl Plant for FullModel<'_> {
             vy: x[FullLayout::VEL + 1],
             // Yaw rate about the world vertical, body rates rotated.
             yaw_rate: (uq * nalgebra::Vector3::new(x[10], x[11], x[12])).z,
-            ax: w.accel_body.x,
-            ay: w.accel_body.y,
+            ax: w.accel_road.0,
+            ay: w.accel_road.1,
         }
     }
     fn push_tires(&self, w: &FullWork, _kin: &Kin, tel: &mut Telemetry) {
@@ -147,7 +149,7 @@ impl Plant for FullModel<'_> {
 }
 
 impl Plant for SingleTrackModel<'_> {
-    fn set_controls(&mut self, cmd: &Command, speed_mps: f64) {
+    fn set_controls(&mut self, cmd: &Command, speed_mps: f64, _work: &SingleTrackWork) {
         SingleTrackModel::set_controls(self, cmd.steer_wheel_rad, cmd.drive_torque_nm, cmd.brake_torque_nm, speed_mps);
     }
     fn kin(&self, x: &[f64], w: &SingleTrackWork) -> Kin {
@@ -434,7 +436,7 @@ fn drive<P: Plant>(
                 what: format!("controller command is not finite: {cmd:?}"),
             });
         }
-        model.set_controls(&cmd, k.vx);
+        model.set_controls(&cmd, k.vx, &work);
         for j in 0..n_sub {
             integ.step(&*model, t + j as f64 * dt, dt, &mut state, &mut work);
         }

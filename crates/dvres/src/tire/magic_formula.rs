@@ -50,6 +50,9 @@
 //! - Loads above FZMAX (if the file gives it) are evaluated at FZMAX and the forces scaled
 //!   by Fz/FZMAX (constant μ beyond the fitted range). A negative μ from the load
 //!   dependence at extreme loads is clamped to 0.
+//! - The combined-slip weighting functions Gxα, Gyκ do not enforce the friction circle:
+//!   with the 235/60R16 set the resultant √(Fx² + Fy²) reaches ≈ 1.12·μ·Fz near
+//!   α = 5°, κ = −0.12 (a property of the fit; an independent evaluation gives the same).
 //! - Low speed: below VXLOW (default 1 m/s) the slip angle is faded linearly with speed,
 //!   `α_eff = α·|v_x|/VXLOW`, so a stopped wheel (where α = atan2(−v_y, |v_x|) is ill
 //!   defined) gives no spurious side force.
@@ -122,7 +125,7 @@ pub struct Pac2002 {
     pub fnomin_n: f64,
     /// Low-speed threshold VXLOW, m/s (default 1).
     pub vxlow_mps: f64,
-    /// FZMAX, N (infinite when absent).
+    /// FZMAX, N (`f64::MAX` when absent, so that JSON can carry it).
     pub fzmax_n: f64,
     /// Lateral carcass stiffness, N/m (`LATERAL_STIFFNESS`, 0 when absent).
     pub lateral_stiffness_npm: f64,
@@ -341,8 +344,8 @@ impl Pac2002 {
         }
         let vxlow = opt("MODEL", "VXLOW", 1.0)?;
         let vxlow_mps = if vxlow > 0.0 { vxlow } else { 1.0 };
-        let fzmax = opt("VERTICAL_FORCE_RANGE", "FZMAX", f64::INFINITY)?;
-        let fzmax_n = if fzmax > 0.0 { fzmax } else { f64::INFINITY };
+        let fzmax = opt("VERTICAL_FORCE_RANGE", "FZMAX", f64::MAX)?;
+        let fzmax_n = if fzmax > 0.0 { fzmax } else { f64::MAX };
         let lateral_stiffness_npm = opt("STRUCTURAL", "LATERAL_STIFFNESS", 0.0)?.max(0.0);
 
         let lfzo = l("LFZO")?;

@@ -23,7 +23,9 @@
 //! `road_friction / μ_ref` (see [`magic_formula`]).
 //!
 //! `forces` is called for every tire at every integrator stage: it allocates nothing and
-//! looks nothing up (all coefficients are plain `f64` fields parsed once).
+//! looks nothing up (all coefficients are plain `f64` fields parsed once). `forces_xy`
+//! returns the same Fx, Fy without the aligning moment, for callers that do not use Mz
+//! (the Magic Formula then skips about a third of its work).
 
 pub mod brush;
 pub mod burckhardt;
@@ -237,6 +239,18 @@ impl TireModel {
     /// A Magic Formula tire from one of our built-in property files (see [`builtin_tir`]).
     pub fn builtin(name: &str) -> Option<Result<TireModel, TireError>> {
         builtin_tir(name).map(TireModel::from_tir_str)
+    }
+
+    /// Checks the parameters of a simple model (finite, positive where required); a Magic
+    /// Formula tire was validated when its `.tir` text was parsed. Call it after
+    /// deserialising a `TireModel` from user JSON.
+    pub fn validate(&self) -> Result<(), TireError> {
+        match self {
+            TireModel::MagicFormula(_) => Ok(()),
+            TireModel::Linear(t) => t.validate(),
+            TireModel::Brush(t) => t.validate(),
+            TireModel::Burckhardt(t) => t.validate(),
+        }
     }
 
     /// Forces and aligning moment for one tire state. Never NaN for finite input; zero

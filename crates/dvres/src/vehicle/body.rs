@@ -9,8 +9,8 @@
 //!   its rate (the unsprung mass slides on the body, seed 000 "Suspension modeling"), and
 //!   wheel spin ω (`J·ω̇ = τ − r·Fx`, seed 000 "Wheel's rotational movement"; dual tires
 //!   share the spin).
-//! - per tire: the lagged slip angle α' (`dα'/dt = |v_x|/σα·(α − α')`, σα from the tire at
-//!   the current load) and the longitudinal slip κ' as a relaxation state,
+//! - per tire: the lagged slip angle, as `q = tan α'` with `σα·dq/dt = −v_y − |v_x|·q`
+//!   (= `|v_x|/σα·(tan α − q)` at speed; σα from the tire at the current load) and the longitudinal slip κ' as a relaxation state,
 //!   `σκ·dκ'/dt = (ω·r_e − v_x) − |v_x|·κ'` (Pacejka 2012 §7.2, the contact-patch deflection
 //!   model). This is the wheel-spin treatment: the spin ODE no longer sees the tire's slip
 //!   stiffness directly (`J·v/(Cκ·r²)` ≈ ms at low speed), it sees a spring of deflection
@@ -22,8 +22,12 @@
 //! and friction μ. The tire's vertical force is `k·penetration + c·rate` clamped ≥ 0 (lift-off
 //! is real, LTR = ±1). The tire model gives Fx, Fy, Mz in the wheel's road-plane frame
 //! (x along the wheel heading projected on the road plane, z the road normal); they are
-//! turned to the world and then to body axes. The body-normal part loads the unsprung mass;
-//! the in-plane part enters the body at the axle's roll centre (jacking through the linkage).
+//! turned to the world and then to body axes. The body-normal part loads the unsprung mass.
+//! The lateral part enters the body through the linkage, along the line from the patch to
+//! the axle's roll centre: Fy at the roll centre plus a jacking force `V = −Fy·h_rc/y` on the
+//! body (and −V on the wheel) — the geometric load transfer `Fy·h_rc/T` and the roll moment
+//! `Fy·(h_s − h_rc)` on the springs. The longitudinal part acts at the contact patch (no
+//! anti-dive / anti-squat geometry is modelled).
 //! Springs (preloaded to the static load), dampers and anti-roll bars (`k_arb/T²` force pair)
 //! act between unsprung mass and body at the wheel station. Drag ½ρCdA·v² at the CG
 //! (seed 002 table 1), rolling resistance as a moment `f_r·Fz·r` at each wheel.
@@ -44,6 +48,12 @@ use crate::units::G_MPS2;
 
 /// Spin rate below which brake and rolling-resistance moments fade (tanh), rad/s.
 const SPIN_EPS_RADPS: f64 = 0.5;
+/// Smallest time constant `J·ε/T_b` the regularised brake may have, s. A brake is dry
+/// friction; `T_b·tanh(ω/ε)` makes it a viscous damper `T_b/ε` near standstill, whose rate
+/// `T_b/(ε·J)` must stay within the explicit integrator's reach (RK4: |λ·dt| < 2.78, so steps
+/// up to ≈ 8 ms). ε is widened per station to `T_b·τ/J` when needed: full brake pressure on a
+/// car front wheel fades below ≈ 3 m/s wheel speed, which a road audit never reaches braking.
+const BRAKE_TAU_S: f64 = 0.003;
 
 /// Offsets of the state vector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,7 +87,7 @@ impl FullLayout {
     pub fn spin(&self, s: usize) -> usize {
         Self::STATIONS + 3 * s + 2
     }
-    /// Lagged slip angle of tire `t`, rad.
+    /// Lagged slip state `tan α'` of tire `t`.
     pub fn alpha(&self, t: usize) -> usize {
         Self::STATIONS + 3 * self.stations + 2 * t
     }
@@ -117,6 +127,10 @@ pub struct FullWork {
     pub tires: Vec<TireOutput>,
     /// Non-gravity acceleration of the CG in body axes (accelerometer), m/s².
     pub accel_body: Vector3<f64>,
+    /// Non-gravity acceleration of the CG along the vehicle's heading and its lateral
+    /// axis, both in the road plane under the CG (a roll-compensated accelerometer:
+    /// what the tires supply), m/s².
+    pub accel_road: (f64, f64),
     station_force: Vec<Vector3<f64>>,
     spring_force: Vec<f64>,
 }
@@ -133,6 +147,7 @@ impl FullWork {
                 v.tires.len()
             ],
             accel_body: Vector3::zeros(),
+            accel_road: (0.0, 0.0),
             station_force: vec![Vector3::zeros(); v.stations.len()],
             spring_force: vec![0.0; v.stations.len()],
         }
@@ -150,6 +165,11 @@ pub struct FullModel<'a> {
     /// Drive and brake torque per station, N·m (brake ≥ 0).
     drive_nm: Vec<f64>,
     brake_nm: Vec<f64>,
+    /// Regularisation spin rate of each station's brake, rad/s.
+    brake_eps_radps: Vec<f64>,
+    /// Lateral relaxation length of each tire, m, at its load of the latest telemetry row
+    /// (held like the controls: σα varies slowly with load, and its evaluation is not free).
+    sigma_a_m: Vec<f64>,
     gravity_world: Vector3<f64>,
 }
 
@@ -167,6 +187,8 @@ impl<'a> FullModel<'a> {
             steer_cs: vec![(1.0, 0.0); v.tires.len()],
             drive_nm: vec![0.0; v.stations.len()],
             brake_nm: vec![0.0; v.stations.len()],
+            brake_eps_radps: vec![SPIN_EPS_RADPS; v.stations.len()],
+            sigma_a_m: v.tires.iter().map(|t| v.tire.relaxation_length_m(t.static_fz_n)).collect(),
             gravity_world: Vector3::new(0.0, 0.0, -G_MPS2),
         }
     }
@@ -192,6 +214,15 @@ impl<'a> FullModel<'a> {
             } else {
                 0.0
             };
+            let j = self.v.axles[st.axle].wheel_inertia_kgm2;
+            self.brake_eps_radps[s] = SPIN_EPS_RADPS.max(self.brake_nm[s] * BRAKE_TAU_S / j);
+        }
+    }
+
+    /// Updates the held relaxation lengths from the loads of the latest evaluation.
+    pub fn update_relaxation(&mut self, work: &FullWork) {
+        for (s, t) in self.sigma_a_m.iter_mut().zip(&work.tires) {
+            *s = self.v.tire.relaxation_length_m(t.fz_n.max(1.0));
         }
     }
 
@@ -269,6 +300,8 @@ impl System for FullModel<'_> {
         }
 
         let mut f_inplane = Vector3::zeros(); // in-plane tire forces, body axes
+        let mut n_sum = Vector3::zeros();
+        let mut jack_sum = 0.0;
         let mut moment = Vector3::zeros();
         for (s, st) in v.stations.iter().enumerate() {
             let a = &v.axles[st.axle];
@@ -283,6 +316,7 @@ impl System for FullModel<'_> {
                 let c_world = pos + rm * p_body;
                 let sp = self.road.surface_at(c_world.x, c_world.y, w.tires[t].station_m);
                 let n = sp.normal_world;
+                n_sum += n;
                 let d = (c_world.z - sp.height_m) * n.z; // wheel-centre distance from the road plane
                 let pen = v.r0_m - d;
                 // Contact point and its velocity (the patch moves with the unsprung mass).
@@ -307,11 +341,15 @@ impl System for FullModel<'_> {
                 let spin_axis = rm * Vector3::new(-sd, cd, 0.0);
                 let camber = spin_axis.dot(&n).clamp(-1.0, 1.0).asin();
 
-                let alpha_lag = x[lay.alpha(t)];
+                // Lateral lag as a contact deflection, state q = tan α' (Pacejka 2012 §7.2):
+                // σα·dq/dt = −v_y − |v_x|·q. At speed this is |v_x|/σα·(tan α − q), i.e. the
+                // brief's first-order lag on the slip angle; at standstill it is a spring that
+                // holds the vehicle instead of a division by a vanishing speed.
+                let q_lag = x[lay.alpha(t)];
+                let alpha_lag = q_lag.atan();
                 let kappa_lag = x[lay.kappa(t)];
-                let alpha_ss = (-vy).atan2(vx.abs());
-                let sigma_a = v.tire.relaxation_length_m(fz.max(1.0));
-                dx[lay.alpha(t)] = vx.abs() / sigma_a * (alpha_ss - alpha_lag);
+                let sigma_a = self.sigma_a_m[t];
+                dx[lay.alpha(t)] = (-vy - vx.abs() * q_lag) / sigma_a;
                 let r_loaded = (v.r0_m - pen.max(0.0)).max(0.3 * v.r0_m);
                 let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
                 dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / ts.sigma_x_m;
@@ -326,13 +364,22 @@ impl System for FullModel<'_> {
                 });
                 let f_world = ex * forces.fx_n + ey * forces.fy_n + n * fz;
                 let f_body = rt * f_world;
-                // In-plane part at the roll centre (jacking through the linkage).
-                let f_xy = Vector3::new(f_body.x, f_body.y, 0.0);
+                // Lateral part through the linkage: along the line from the contact patch to
+                // the roll centre, i.e. Fy at the roll centre plus the jacking force
+                // V = −Fy·h_rc/y on the body (the geometric load transfer), −V on the wheel.
+                let f_lat = Vector3::new(0.0, f_body.y, 0.0);
                 let r_rc = Vector3::new(st.x_body_m, ts.y_body_m, a.rc_z_body_m);
-                moment += r_rc.cross(&f_xy);
+                moment += r_rc.cross(&f_lat);
+                let jack = -f_body.y * a.rc_height_m / ts.y_body_m;
+                moment += Vector3::new(0.0, -st.x_body_m * jack, 0.0);
+                jack_sum += jack;
+                // Longitudinal part at the contact patch (no anti-dive / anti-squat geometry:
+                // the whole pitch load transfer goes through the springs).
+                let f_lon = Vector3::new(f_body.x, 0.0, 0.0);
+                moment += p_contact.cross(&f_lon);
                 moment += rt * (n * forces.mz_nm);
-                f_inplane += f_xy;
-                f_station.z += f_body.z;
+                f_inplane += f_lat + f_lon;
+                f_station.z += f_body.z - jack;
                 fx_sum_r += forces.fx_n * r_loaded
                     + v.rolling_resistance * fz * r_loaded * (spin / SPIN_EPS_RADPS).tanh();
                 w.tires[t] = TireOutput {
@@ -347,7 +394,7 @@ impl System for FullModel<'_> {
             }
             w.station_force[s] = f_station;
             // Wheel spin.
-            let brake = self.brake_nm[s] * (spin / SPIN_EPS_RADPS).tanh();
+            let brake = self.brake_nm[s] * (spin / self.brake_eps_radps[s]).tanh();
             dx[lay.spin(s)] = (self.drive_nm[s] - brake - fx_sum_r) / a.wheel_inertia_kgm2;
         }
 
@@ -360,9 +407,18 @@ impl System for FullModel<'_> {
         }
         let a_x = (f_inplane.x + drag) / m + g_body.x;
         let a_y = f_inplane.y / m + g_body.y;
-        let a_z = f_spring_total / v.sprung_mass_kg + g_body.z;
+        let a_z = (f_spring_total + jack_sum) / v.sprung_mass_kg + g_body.z;
         let a_in = Vector3::new(a_x, a_y, a_z);
         w.accel_body = Vector3::new(a_x - g_body.x, a_y - g_body.y, a_z - g_body.z);
+        {
+            // Road-plane axes under the vehicle: the mean of the patch normals.
+            let n = if n_sum.norm() > 0.0 { n_sum.normalize() } else { Vector3::z() };
+            let hx = rm.column(0).into_owned();
+            let ex = (hx - n * hx.dot(&n)).normalize();
+            let ey = n.cross(&ex);
+            let a_world = rm * w.accel_body;
+            w.accel_road = (a_world.dot(&ex), a_world.dot(&ey));
+        }
         let vdot = a_in - om.cross(&vel);
 
         // Moments: springs at the stations, unsprung in-plane weight − inertia at the wheel

@@ -32,6 +32,8 @@ pub(crate) struct AxleData {
     pub arb_npm: f64,
     /// Body-frame z of the roll centre, m.
     pub rc_z_body_m: f64,
+    /// Roll-centre height above the ground, m.
+    pub rc_height_m: f64,
     pub unsprung_station_kg: f64,
     pub wheel_inertia_kgm2: f64,
     /// Static axle load, N.
@@ -357,6 +359,7 @@ impl Vehicle {
                 damper_nspm: a.damper_nspm,
                 arb_npm: a.anti_roll_bar_nmprad / (a.track_m * a.track_m),
                 rc_z_body_m: a.roll_centre_height_m - hs,
+                rc_height_m: a.roll_centre_height_m,
                 unsprung_station_kg: m_st,
                 wheel_inertia_kgm2: a.wheel_inertia_kgm2,
                 static_load_n: loads[i],
@@ -612,7 +615,11 @@ impl Vehicle {
         let sw = steer_wheel_rad.clamp(-self.max_steer_wheel_rad, self.max_steer_wheel_rad);
         let delta_ref = sw / self.params.steering.ratio;
         let ra = &self.axles[r];
-        let Some(y_centre) = super::steering::turn_centre_y_m(delta_ref, ra.steer_lever_m, ra.track_m / 2.0) else {
+        let half = match self.params.steering.reference {
+            super::params::SteerReference::Centre => 0.0,
+            super::params::SteerReference::Inner => ra.track_m / 2.0,
+        };
+        let Some(y_centre) = super::steering::turn_centre_y_m(delta_ref, ra.steer_lever_m, half) else {
             out.iter_mut().for_each(|d| *d = 0.0);
             return;
         };

@@ -89,11 +89,27 @@ pub struct SteeringParams {
     /// Largest steering-wheel angle, degrees (the command is clamped to it). Default 720.
     #[serde(default = "default_max_sw_deg")]
     pub max_steer_wheel_deg: f64,
+    /// Which wheel the ratio refers to. Default `centre`: a virtual wheel on the vehicle's
+    /// centreline (the bicycle-model angle, how car data sheets quote the ratio; seed 001).
+    /// `inner`: the inner wheel of the first steered axle (seed 003 eq. 5).
+    #[serde(default)]
+    pub reference: SteerReference,
     /// Longitudinal position of the Ackermann turning centre, m behind the front axle
     /// (seed 003: the lᵢ of eq. 4–6 are measured from it). Default: the mean position of
     /// the non-steered axles (the rear axle of a car).
     #[serde(default)]
     pub turn_centre_from_front_axle_m: Option<f64>,
+}
+
+/// The wheel the steering ratio refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SteerReference {
+    /// A virtual wheel on the centreline of the first steered axle (bicycle angle). Default.
+    #[default]
+    Centre,
+    /// The inner wheel of the first steered axle (seed 003 eq. 5).
+    Inner,
 }
 
 fn default_max_sw_deg() -> f64 {

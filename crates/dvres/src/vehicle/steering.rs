@@ -1,7 +1,9 @@
 //! Multi-axle Ackermann steering, seed 003 eq. 4–7.
 //!
 //! The reference wheel is the inner wheel of the first axle: `δ_ref = δ_sw / ratio`
-//! (seed 003 eq. 5, `δ₁ₗ = c_d·δ_st` for a left turn, `c_d = 1/ratio`). It fixes the turning
+//! (seed 003 eq. 5, `δ₁ₗ = c_d·δ_st` for a left turn, `c_d = 1/ratio`), or, for cars whose
+//! data sheets quote the ratio of the mean angle, a virtual wheel on the centreline (B = 0
+//! below; seed 001's bicycle angle `δ = δ_sw/16.3`). It fixes the turning
 //! centre O on the line square to the vehicle through the Ackermann centre (a longitudinal
 //! position, default the non-steered axles): its lateral position is
 //! `Y = ±B + l₁ / tan δ_ref` from the centreline (B half the track, `+` for a left turn).

@@ -1,0 +1,197 @@
+//! Steady cornering of the full and single-track models against closed forms and seeds.
+//!
+//! Every run here is open loop on a straight [`PlaneSurface`]: a constant (ramped-in)
+//! steering-wheel angle at a held speed, so the vehicle drives a circle. The run's spin and
+//! off-road limits are lifted (a circle leaves the straight lane by design).
+
+use dvres::road::PlaneSurface;
+use dvres::sim::open_loop::{OpenLoop, OpenLoopSpec, Signal, SpeedInput};
+use dvres::sim::{run_with, ModelKind, RunSpec, SimOptions, Telemetry, Termination};
+use dvres::tire::{CarcassParams, LinearTire};
+use dvres::units::{kmh_to_mps, G_MPS2};
+use dvres::vehicle::params::AxleTireKind;
+use dvres::vehicle::{classes, TireSpec, Vehicle, VehicleParams};
+
+/// Linear range: understeer gradient and yaw-rate gain vs the linear bicycle model.
+const TOL_LINEAR_REL: f64 = 0.05;
+/// Very stiff suspension: LTR vs 2·h·a_y/(T·g).
+const TOL_LTR_REL: f64 = 0.03;
+/// Seed 001 circle radii (80 m, 17 m, 20 m "about").
+const TOL_SEED001_REL: f64 = 0.15;
+
+/// Steady circle: ramp to `sw_deg` over 1 s, hold `speed`, run `secs`; last row is steady.
+fn circle(v: &Vehicle, road: &PlaneSurface, speed: f64, sw_deg: f64, secs: f64, model: ModelKind, step: f64) -> Telemetry {
+    let spec = OpenLoopSpec {
+        steer_wheel_deg: Signal::Ramp { start_s: 0.5, start_value: 0.0, rate_per_s: sw_deg, end_value: sw_deg },
+        speed: SpeedInput::Hold,
+        kp_per_s: 2.0,
+        ki_per_s2: 1.0,
+    };
+    let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
+    let run = RunSpec { initial_speed_mps: speed, max_time_s: secs, model, step_s: step, ..RunSpec::default() };
+    let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
+    let tel = run_with(v, road, &mut c, &run, &opts).expect("stable run");
+    assert_eq!(tel.termination, Termination::Timeout, "{}: ended {:?}", v.id(), tel.termination);
+    tel
+}
+
+fn last(t: &Telemetry) -> usize {
+    t.len() - 1
+}
+
+/// Linear tires (per tire Cα, no trail) with the class's carcass.
+fn with_linear_tires(p: &mut VehicleParams, base: &Vehicle, c_alpha_npr: f64, vertical_scale: f64) {
+    let t = base.tire_model();
+    p.tire = TireSpec::Linear(LinearTire {
+        cornering_stiffness_npr: c_alpha_npr,
+        longitudinal_stiffness_n: 1.0e5,
+        pneumatic_trail_m: 0.0,
+        carcass: CarcassParams {
+            unloaded_radius_m: t.unloaded_radius_m(),
+            vertical_stiffness_npm: t.vertical_stiffness_npm() * vertical_scale,
+            vertical_damping_nspm: t.vertical_damping_nspm() * vertical_scale.sqrt(),
+            relaxation_length_m: 0.5,
+            nominal_load_n: t.nominal_load_n(),
+        },
+    });
+}
+
+#[test]
+fn linear_range_understeer_gradient_and_yaw_gain_match_the_bicycle_model() {
+    let base = classes::builtin("sedan").expect("class");
+    let mut p = base.params().clone();
+    let c_tire = 60_000.0;
+    with_linear_tires(&mut p, &base, c_tire, 1.0);
+    let v = Vehicle::from_params(p, None).expect("valid");
+    let (m, l) = (v.mass_kg(), v.wheelbase_m());
+    let a = v.cg_from_front_axle_m();
+    let b = l - a;
+    let (cf, cr) = (2.0 * c_tire, 2.0 * c_tire);
+    // Bicycle model: δ = l/R + K·a_y with K = m/l·(b/C_f − a/C_r), gain r/δ = v/(l + K·v²).
+    let k_bicycle = m / l * (b / cf - a / cr);
+    for speed in [15.0, 25.0] {
+        let tel = circle(&v, &PlaneSurface::default(), speed, 20.0, 8.0, ModelKind::Full, 0.0025);
+        let n = last(&tel);
+        let r = tel.yaw_rate_radps[n];
+        let u = tel.speed_mps[n];
+        let ay = u * r;
+        let mut delta = [0.0; 2];
+        v.axle_steer_angles(20.0_f64.to_radians(), &mut delta);
+        let k_meas = (delta[0] - l * r / u) / ay;
+        let gain = r / delta[0];
+        let gain_bicycle = u / (l + k_bicycle * u * u);
+        eprintln!(
+            "sedan linear tires {speed} m/s: K = {:.5} rad/(m/s²) (bicycle {:.5}), r/δ = {:.4} 1/s (bicycle {:.4})",
+            k_meas, k_bicycle, gain, gain_bicycle
+        );
+        assert!((k_meas / k_bicycle - 1.0).abs() < TOL_LINEAR_REL, "understeer gradient {k_meas} vs {k_bicycle}");
+        assert!((gain / gain_bicycle - 1.0).abs() < TOL_LINEAR_REL, "yaw gain {gain} vs {gain_bicycle}");
+    }
+}
+
+#[test]
+fn with_a_very_stiff_suspension_the_steady_ltr_is_two_h_ay_over_t_g() {
+    let base = classes::builtin("sedan").expect("class");
+    let mut p = base.params().clone();
+    for a in &mut p.axles {
+        a.spring_npm *= 200.0;
+        a.damper_nspm *= 14.0;
+    }
+    with_linear_tires(&mut p, &base, 60_000.0, 200.0);
+    let v = Vehicle::from_params(p, None).expect("valid");
+    let tel = circle(&v, &PlaneSurface::default(), 20.0, 30.0, 6.0, ModelKind::Full, 0.0005);
+    let n = last(&tel);
+    let ay = tel.speed_mps[n] * tel.yaw_rate_radps[n];
+    let expected = 2.0 * v.cg_height_m() * ay / (v.track_m(0) * G_MPS2);
+    eprintln!("stiff sedan: a_y {ay:.3} m/s², LTR {:.4}, 2·h·a_y/(T·g) = {expected:.4}, roll {:.3}°", tel.ltr[n], tel.roll_deg[n]);
+    assert!((tel.ltr[n] / expected - 1.0).abs() < TOL_LTR_REL, "LTR {} vs {expected}", tel.ltr[n]);
+}
+
+#[test]
+fn roll_gradients_of_the_classes_are_reported_and_plausible() {
+    // (class, speed m/s, steering-wheel angle °, plausible roll-gradient band deg/g)
+    let cases = [
+        ("sedan", 20.0, 30.0, (3.0, 7.0)),
+        ("suv", 20.0, 30.0, (3.0, 7.0)),
+        ("bus", 15.0, 90.0, (3.0, 10.0)),
+        ("truck", 15.0, 90.0, (4.0, 12.0)),
+        ("heavy_duty", 7.0, 180.0, (10.0, 40.0)),
+    ];
+    for (id, speed, sw, (lo, hi)) in cases {
+        let v = classes::builtin(id).expect("class");
+        let tel = circle(&v, &PlaneSurface::default(), speed, sw, 8.0, ModelKind::Full, 0.0025);
+        let n = last(&tel);
+        let ay_g = tel.speed_mps[n] * tel.yaw_rate_radps[n] / G_MPS2;
+        let gradient = tel.roll_deg[n] / ay_g;
+        eprintln!("{id}: roll gradient {gradient:.2} deg/g (a_y {:.3} g, roll {:.2}°, LTR {:.3})", ay_g, tel.roll_deg[n], tel.ltr[n]);
+        assert!(gradient > lo && gradient < hi, "{id}: roll gradient {gradient:.2} deg/g outside {lo}–{hi}");
+    }
+}
+
+/// Seed 001 §3.3 with the S90 figures: 1822 kg, λ = 0.43, l = 2.941 m, ratio 16.3,
+/// C12 = 90 kN/rad and C34 = 100 kN/rad per axle, μ = 1.2, 50 km/h. The yaw inertia is not
+/// given; we assume J_z = m·a·b = 3863 kg·m² (radius of gyration √(a·b)), which does not
+/// enter the steady circle.
+fn s90(tire: AxleTireKind) -> Vehicle {
+    let mut p = classes::builtin("sedan").expect("class").params().clone();
+    let (m, l, lambda) = (1822.0, 2.941, 0.43);
+    p.mass_kg = m;
+    p.cg_from_front_axle_m = lambda * l;
+    p.axles[1].x_from_front_axle_m = l;
+    p.steering.ratio = 16.3;
+    p.single_track.axle_cornering_stiffness_npr = vec![90_000.0, 100_000.0];
+    p.single_track.tire = tire;
+    p.single_track.friction = Some(1.2);
+    p.single_track.yaw_inertia_kgm2 = Some(m * lambda * l * (1.0 - lambda) * l);
+    Vehicle::from_params(p, None).expect("valid")
+}
+
+#[test]
+fn seed_001_single_track_circles_are_about_80_m_and_17_or_20_m() {
+    let road = PlaneSurface { friction: 1.2, ..PlaneSurface::default() };
+    let speed = kmh_to_mps(50.0);
+    let radius = |tire, sw: f64| {
+        let tel = circle(&s90(tire), &road, speed, sw, 12.0, ModelKind::SingleTrack, 0.0025);
+        let n = last(&tel);
+        tel.speed_mps[n] / tel.yaw_rate_radps[n]
+    };
+    let lin40 = radius(AxleTireKind::Linear, 40.0);
+    let brush40 = radius(AxleTireKind::Brush, 40.0);
+    let lin180 = radius(AxleTireKind::Linear, 180.0);
+    let brush180 = radius(AxleTireKind::Brush, 180.0);
+    eprintln!("seed 001 at 50 km/h: δ_sw 40° → {lin40:.1} m linear, {brush40:.1} m brush; 180° → {lin180:.1} m linear, {brush180:.1} m brush");
+    assert!((lin40 / 80.0 - 1.0).abs() < TOL_SEED001_REL);
+    assert!((brush40 / 80.0 - 1.0).abs() < TOL_SEED001_REL);
+    assert!((brush40 / lin40 - 1.0).abs() < 0.02, "40°: no significant difference (seed 001)");
+    assert!((lin180 / 17.0 - 1.0).abs() < TOL_SEED001_REL);
+    assert!((brush180 / 20.0 - 1.0).abs() < TOL_SEED001_REL);
+    assert!(brush180 > lin180, "the brush circle is the larger");
+}
+
+#[test]
+fn heavy_duty_runs_the_seed_003_cornering_case_stably_near_table_5() {
+    let v = classes::builtin("heavy_duty").expect("class");
+    // Seed 003 table 5 at 630°: LTR 0.46 at 7 m/s, 0.80 at 9 m/s.
+    for (speed, table5) in [(7.0, 0.46), (9.0, 0.80)] {
+        let spec = OpenLoopSpec {
+            steer_wheel_deg: Signal::Ramp { start_s: 1.0, start_value: 0.0, rate_per_s: 210.0, end_value: 630.0 },
+            speed: SpeedInput::Hold,
+            kp_per_s: 2.0,
+            ki_per_s2: 1.0,
+        };
+        let mut c = OpenLoop::new(spec, &v).expect("valid");
+        let run = RunSpec { initial_speed_mps: speed, max_time_s: 12.0, ..RunSpec::default() };
+        let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
+        let tel = run_with(&v, &PlaneSurface::default(), &mut c, &run, &opts).expect("stable run");
+        assert_eq!(tel.termination, Termination::Timeout);
+        let n = last(&tel);
+        eprintln!(
+            "heavy_duty {speed} m/s 630°: LTR {:.3} (table 5: {table5}), yaw rate {:.2}°/s, a_y {:.3} m/s², roll {:.2}°",
+            tel.ltr[n],
+            tel.yaw_rate_radps[n].to_degrees(),
+            tel.ay_mps2[n],
+            tel.roll_deg[n]
+        );
+        assert!((tel.ltr[n] - table5).abs() < 0.06, "LTR {} vs table 5 {table5}", tel.ltr[n]);
+    }
+}

@@ -1,0 +1,199 @@
+//! The production [`Engine`]: dvres itself. Road import through `dvres::road::import` (the
+//! one entry point every format plugs into), vehicles from `dvres::vehicle`, audits through
+//! `dvres::audit::run_audit` (rayon inside).
+
+use std::str::FromStr;
+use std::sync::atomic::AtomicBool;
+
+use dvres::audit::report::AuditReport;
+use dvres::audit::{AuditError, AuditOptions, AuditPlan, Condition, Progress};
+use dvres::road::RoadError;
+use dvres::vehicle::{classes, Vehicle, VehicleError, VehicleParams};
+
+use super::engine::{
+    AuditJob, Engine, ImportError, ImportedRoad, InputError, RunError, VehicleSummary,
+};
+
+/// dvres behind the [`Engine`] seam.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DvresEngine;
+
+fn summary(v: &Vehicle, source: &str) -> VehicleSummary {
+    VehicleSummary {
+        id: v.id().to_string(),
+        name: v.name().to_string(),
+        source: source.to_string(),
+        mass_kg: v.mass_kg(),
+        axle_count: v.axle_count(),
+        width_m: v.width_m(),
+        cg_height_m: v.cg_height_m(),
+        wheelbase_m: v.wheelbase_m(),
+        max_speed_kmh: v.max_speed_mps() * 3.6,
+        tires: v.tire_labels(),
+    }
+}
+
+/// A road error as location + message (the message without the location prefix).
+fn road_input_error(e: &RoadError) -> InputError {
+    let text = e.to_string();
+    match e.location() {
+        Some(loc) => {
+            let message = text
+                .strip_prefix(&format!("{loc}: "))
+                .unwrap_or(&text)
+                .to_string();
+            InputError::new(loc, message)
+        }
+        None => InputError::new("$", text),
+    }
+}
+
+fn vehicle_input_error(prefix: &str, e: &VehicleError) -> InputError {
+    match e {
+        VehicleError::Invalid { field, message } => {
+            InputError::new(format!("{prefix}.{field}"), message.clone())
+        }
+        other => InputError::new(prefix, other.to_string()),
+    }
+}
+
+fn build_vehicle(
+    id: &str,
+    params: &serde_json::Value,
+    tir_text: Option<&str>,
+) -> Result<Vehicle, InputError> {
+    let params: VehicleParams = serde_json::from_value(params.clone())
+        .map_err(|e| InputError::new("$.vehicle", format!("vehicle JSON: {e}")))?;
+    if params.id != id {
+        return Err(InputError::new(
+            "$.vehicle.id",
+            format!("expected {id:?}, found {:?}", params.id),
+        ));
+    }
+    Vehicle::from_params(params, tir_text).map_err(|e| vehicle_input_error("$.vehicle", &e))
+}
+
+fn parse_options(options: &serde_json::Value) -> Result<AuditOptions, InputError> {
+    let opts: AuditOptions = serde_json::from_value(options.clone())
+        .map_err(|e| InputError::new("$.options", format!("expected audit options: {e}")))?;
+    opts.validate().map_err(|e| match e {
+        AuditError::InvalidOption { name, .. } => {
+            InputError::new(format!("$.options.{name}"), e.to_string())
+        }
+        other => InputError::new("$.options", other.to_string()),
+    })?;
+    Ok(opts)
+}
+
+impl Engine for DvresEngine {
+    fn import_road(
+        &self,
+        bytes: &[u8],
+        content_type: Option<&str>,
+    ) -> Result<ImportedRoad, ImportError> {
+        let imported = dvres::road::import(bytes, content_type).map_err(|e| match &e {
+            RoadError::UnsupportedFormat { content_type } => ImportError::UnsupportedFormat {
+                content_type: content_type.clone(),
+                message: e.to_string(),
+            },
+            other => ImportError::Invalid(road_input_error(other)),
+        })?;
+        let road = &imported.road;
+        Ok(ImportedRoad {
+            name: road.name().to_string(),
+            length_m: road.length_m(),
+            format: serde_json::to_value(imported.format)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default(),
+            curves: road.curves().to_vec(),
+            plan: crate::report::sample_plan(road),
+            warnings: imported.warnings.iter().map(|w| w.to_string()).collect(),
+        })
+    }
+
+    fn vehicle_classes(&self) -> Vec<VehicleSummary> {
+        classes::ids()
+            .iter()
+            .filter_map(|id| classes::builtin(id))
+            .map(|v| summary(&v, "builtin"))
+            .collect()
+    }
+
+    fn check_vehicle(
+        &self,
+        id: &str,
+        params: &serde_json::Value,
+        tir_text: Option<&str>,
+    ) -> Result<VehicleSummary, InputError> {
+        build_vehicle(id, params, tir_text).map(|v| summary(&v, "custom"))
+    }
+
+    fn builtin_tire(&self, name: &str) -> Option<String> {
+        dvres::tire::builtin_tir(name).map(str::to_string)
+    }
+
+    fn check_plan(
+        &self,
+        conditions: &[String],
+        options: &serde_json::Value,
+    ) -> Result<(), InputError> {
+        for (i, c) in conditions.iter().enumerate() {
+            Condition::from_str(c)
+                .map_err(|e| InputError::new(format!("$.conditions[{i}]"), e.to_string()))?;
+            if conditions[..i].contains(c) {
+                return Err(InputError::new(
+                    format!("$.conditions[{i}]"),
+                    format!("condition {c:?} listed twice"),
+                ));
+            }
+        }
+        parse_options(options).map(|_| ())
+    }
+
+    fn default_conditions(&self) -> Vec<String> {
+        vec![Condition::Measured.as_str().to_string()]
+    }
+
+    fn default_vehicles(&self) -> Vec<String> {
+        classes::ids().iter().map(|s| s.to_string()).collect()
+    }
+
+    fn run_audit(
+        &self,
+        job: &AuditJob,
+        progress: &(dyn Fn(u64, u64) + Sync),
+        cancel: &AtomicBool,
+    ) -> Result<AuditReport, RunError> {
+        let imported = dvres::road::import(&job.road_bytes, job.road_content_type.as_deref())
+            .map_err(|e| RunError::Failed(format!("stored road no longer imports: {e}")))?;
+        let mut vehicles = Vec::with_capacity(job.request.vehicles.len());
+        for v in &job.request.vehicles {
+            let vehicle = match &v.params {
+                None => classes::builtin(&v.id)
+                    .ok_or_else(|| RunError::Failed(format!("unknown vehicle class {:?}", v.id)))?,
+                Some(params) => build_vehicle(&v.id, params, v.tir_text.as_deref())
+                    .map_err(|e| RunError::Failed(format!("vehicle {:?}: {e}", v.id)))?,
+            };
+            vehicles.push(vehicle);
+        }
+        let conditions = job
+            .request
+            .conditions
+            .iter()
+            .map(|c| Condition::from_str(c).map_err(|e| RunError::Failed(e.to_string())))
+            .collect::<Result<Vec<_>, _>>()?;
+        let options =
+            parse_options(&job.request.options).map_err(|e| RunError::Failed(e.to_string()))?;
+        let plan = AuditPlan {
+            vehicles,
+            conditions,
+            options,
+        };
+        let on_progress = |p: Progress| progress(p.done, p.total);
+        dvres::audit::run_audit(&imported.road, &plan, &on_progress, cancel).map_err(|e| match e {
+            AuditError::Cancelled => RunError::Cancelled,
+            other => RunError::Failed(other.to_string()),
+        })
+    }
+}

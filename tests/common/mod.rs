@@ -1,0 +1,155 @@
+//! Test helpers: a real server on port 0 with a fresh temporary SQLite file per test, the
+//! real engine, and a client.
+#![allow(dead_code)]
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use roadaudit::api::{self, ApiConfig, AppState};
+use roadaudit::jobs::DvresEngine;
+use roadaudit::store::Store;
+use serde_json::Value;
+
+/// How long a test waits for an audit to finish before failing.
+pub const AUDIT_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// A running test server.
+pub struct TestApp {
+    /// `http://127.0.0.1:PORT`.
+    pub base: String,
+    /// The bound address.
+    pub addr: SocketAddr,
+    /// A client.
+    pub client: reqwest::Client,
+    /// The server's store (for looking behind the API).
+    pub store: Store,
+    /// The database file.
+    pub db_path: PathBuf,
+    shutdown: Option<tokio::sync::oneshot::Sender<()>>,
+    _dir: tempfile::TempDir,
+}
+
+impl TestApp {
+    /// `base` + `path`.
+    pub fn url(&self, path: &str) -> String {
+        format!("{}{}", self.base, path)
+    }
+
+    /// Posts a road file with a content type; returns status and JSON body.
+    pub async fn post_road(&self, body: &[u8], content_type: &str) -> (u16, Value) {
+        let r = self
+            .client
+            .post(self.url("/v1/roads"))
+            .header("content-type", content_type)
+            .body(body.to_vec())
+            .send()
+            .await
+            .expect("request");
+        let status = r.status().as_u16();
+        (status, r.json().await.unwrap_or(Value::Null))
+    }
+
+    /// GET returning status and JSON.
+    pub async fn get_json(&self, path: &str) -> (u16, Value) {
+        let r = self
+            .client
+            .get(self.url(path))
+            .send()
+            .await
+            .expect("request");
+        let status = r.status().as_u16();
+        (status, r.json().await.unwrap_or(Value::Null))
+    }
+
+    /// Polls an audit until it reaches a final state; returns its JSON.
+    pub async fn wait_for_audit(&self, id: &str) -> Value {
+        let start = Instant::now();
+        loop {
+            let (status, body) = self.get_json(&format!("/v1/audits/{id}")).await;
+            assert_eq!(status, 200, "{body}");
+            let s = body["status"].as_str().unwrap_or("");
+            if matches!(s, "succeeded" | "failed" | "cancelled") {
+                return body;
+            }
+            assert!(
+                start.elapsed() < AUDIT_TIMEOUT,
+                "audit {id} still {s} after {AUDIT_TIMEOUT:?}"
+            );
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+    }
+
+    /// Stops the server gracefully.
+    pub async fn stop(mut self) {
+        if let Some(tx) = self.shutdown.take() {
+            let _ = tx.send(());
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+/// Starts the service with the real engine; `api_key` as `ROADAUDIT_API_KEY` would set it.
+pub async fn spawn_app_with(config: ApiConfig) -> TestApp {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let db_path = dir.path().join("roadaudit.db");
+    let store = Store::connect(&format!("sqlite://{}", db_path.display()))
+        .await
+        .expect("store");
+    let state = AppState::new(store.clone(), Arc::new(DvresEngine), config);
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+        .await
+        .expect("bind");
+    let addr = listener.local_addr().expect("addr");
+    let (tx, rx) = tokio::sync::oneshot::channel::<()>();
+    tokio::spawn(api::serve(listener, state, 1, async move {
+        let _ = rx.await;
+    }));
+    TestApp {
+        base: format!("http://{addr}"),
+        addr,
+        client: reqwest::Client::new(),
+        store,
+        db_path,
+        shutdown: Some(tx),
+        _dir: dir,
+    }
+}
+
+/// Starts the service with default configuration.
+pub async fn spawn_app() -> TestApp {
+    spawn_app_with(ApiConfig::default()).await
+}
+
+/// A road-samples file of the project.
+pub fn road_sample(name: &str) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("road-samples")
+        .join(name);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A small audit request that keeps tests fast: one vehicle, one condition.
+pub fn small_audit(road_id: &str) -> Value {
+    serde_json::json!({ "road_id": road_id, "vehicles": ["suv"], "conditions": ["dry"] })
+}
+
+/// Sorted keys of a JSON object.
+pub fn keys(v: &Value) -> Vec<String> {
+    let mut k: Vec<String> = v
+        .as_object()
+        .map(|o| o.keys().cloned().collect())
+        .unwrap_or_default();
+    k.sort();
+    k
+}
+
+/// The p-th percentile (0–100) of durations, nearest rank.
+pub fn percentile(sorted: &[Duration], p: f64) -> Duration {
+    if sorted.is_empty() {
+        return Duration::ZERO;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
