@@ -16,7 +16,8 @@ fn hundred_km_json(roughness: &str) -> String {
         rng ^= rng << 17;
         (rng >> 11) as f64 / (1u64 << 53) as f64
     };
-    let (mut radius, mut cross, mut grade, mut fric) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut radius, mut cross, mut grade, mut fric) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut s = 0.0;
     let mut sign = 1.0;
     let length = 100_000.0;
@@ -43,7 +44,10 @@ fn hundred_km_json(roughness: &str) -> String {
             } else {
                 radius.push(format!("[{s:.1},{:.2}]", sign / noisy));
             }
-            cross.push(format!("[{s:.1},{:.4}]", if k == 0.0 { -0.02 } else { sign * 0.06 * k * r }));
+            cross.push(format!(
+                "[{s:.1},{:.4}]",
+                if k == 0.0 { -0.02 } else { sign * 0.06 * k * r }
+            ));
             if (s as u64) % 20 == 0 {
                 grade.push(format!("[{s:.1},{:.4}]", 0.03 * (s / 1500.0).sin()));
             }
@@ -54,9 +58,8 @@ fn hundred_km_json(roughness: &str) -> String {
         }
         sign = -sign;
     }
-    let last = format!("[{length:.1},0.0]");
-    grade.push(last.clone());
-    fric.push(format!("[{length:.1},0.7]"));
+    // The loop ends on s = 100 000 m exactly (multiples of 5 m are exact in f64), a
+    // multiple of 10 and 20 m, so every channel covers the road.
     format!(
         "{{\"name\":\"bench 100 km\",\"lane_width_m\":3.75,\"radius_m\":[{}],\"cross_slope\":[{}],\"grade\":[{}],\"friction_left\":[{}],\"friction_right\":[{}],\"roughness\":{roughness}}}",
         radius.join(","),
@@ -79,11 +82,20 @@ fn bench_road(c: &mut Criterion) {
     let mut g = c.benchmark_group("road");
     g.sample_size(10);
     g.bench_function("import_interpolate_segment_100km_5m_smooth", |b| {
-        b.iter(|| import(black_box(smooth.as_bytes()), Some("application/json")).map(|i| i.road.curves().len()))
+        b.iter(|| {
+            import(black_box(smooth.as_bytes()), Some("application/json"))
+                .map(|i| i.road.curves().len())
+        })
     });
-    g.bench_function("import_interpolate_segment_100km_5m_iso8608_B_with_iri", |b| {
-        b.iter(|| import(black_box(rough.as_bytes()), Some("application/json")).map(|i| i.road.curves().len()))
-    });
+    g.bench_function(
+        "import_interpolate_segment_100km_5m_iso8608_B_with_iri",
+        |b| {
+            b.iter(|| {
+                import(black_box(rough.as_bytes()), Some("application/json"))
+                    .map(|i| i.road.curves().len())
+            })
+        },
+    );
     g.finish();
 
     let r = &road.road;
@@ -92,7 +104,11 @@ fn bench_road(c: &mut Criterion) {
             let s = 50_000.0 + 0.37 * i as f64;
             let p = r.centerline(s);
             let d = 0.8 * if i % 2 == 0 { 1.0 } else { -1.0 };
-            (p.x_m - d * p.heading_rad.sin(), p.y_m + d * p.heading_rad.cos(), s - 0.05)
+            (
+                p.x_m - d * p.heading_rad.sin(),
+                p.y_m + d * p.heading_rad.cos(),
+                s - 0.05,
+            )
         })
         .collect();
     c.bench_function("surface_at_x1000", |b| {

@@ -21,15 +21,31 @@ const SIM_S: f64 = 4.0;
 
 fn corner(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64) -> usize {
     let spec = OpenLoopSpec {
-        steer_wheel_deg: Signal::Ramp { start_s: 0.5, start_value: 0.0, rate_per_s: sw_deg, end_value: sw_deg },
+        steer_wheel_deg: Signal::Ramp {
+            start_s: 0.5,
+            start_value: 0.0,
+            rate_per_s: sw_deg,
+            end_value: sw_deg,
+        },
         speed: SpeedInput::Hold,
         kp_per_s: 1.0,
         ki_per_s2: 0.3,
     };
     let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
-    let run = RunSpec { start_station_m: 10.0, initial_speed_mps: speed, max_time_s: SIM_S, ..RunSpec::default() };
-    let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
-    run_with(v, road, &mut c, &run, &opts).expect("stable run").len()
+    let run = RunSpec {
+        start_station_m: 10.0,
+        initial_speed_mps: speed,
+        max_time_s: SIM_S,
+        ..RunSpec::default()
+    };
+    let opts = SimOptions {
+        off_road_limit_m: 1e9,
+        spin_heading_deg: 1e9,
+        ..SimOptions::default()
+    };
+    run_with(v, road, &mut c, &run, &opts)
+        .expect("stable run")
+        .len()
 }
 
 fn bench(c: &mut Criterion) {
@@ -41,9 +57,15 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     // One "element" = one simulated second.
     g.throughput(Throughput::Elements(SIM_S as u64));
-    g.bench_function("suv_smooth_25mps", |b| b.iter(|| corner(&suv, &smooth, 25.0, 40.0)));
-    g.bench_function("suv_iso8608_c_25mps", |b| b.iter(|| corner(&suv, &rough, 25.0, 40.0)));
-    g.bench_function("heavy_duty_7mps_630deg", |b| b.iter(|| corner(&heavy, &smooth, 7.0, 630.0)));
+    g.bench_function("suv_smooth_25mps", |b| {
+        b.iter(|| corner(&suv, &smooth, 25.0, 40.0))
+    });
+    g.bench_function("suv_iso8608_c_25mps", |b| {
+        b.iter(|| corner(&suv, &rough, 25.0, 40.0))
+    });
+    g.bench_function("heavy_duty_7mps_630deg", |b| {
+        b.iter(|| corner(&heavy, &smooth, 7.0, 630.0))
+    });
     g.finish();
 }
 

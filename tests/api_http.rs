@@ -672,7 +672,7 @@ async fn the_examples_in_openapi_yaml_have_the_keys_of_the_served_responses() {
     assert_eq!(keys(nf), keys(&served));
 }
 
-#[tokio::test]
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn two_hundred_concurrent_speed_reads_and_twenty_uploads_all_succeed_quickly() {
     let app = spawn_app().await;
     let (road_id, _, _) = post_g31_and_audit(&app).await;
@@ -683,6 +683,20 @@ async fn two_hundred_concurrent_speed_reads_and_twenty_uploads_all_succeed_quick
         .pool_max_idle_per_host(256)
         .build()
         .expect("client");
+    let mut sequential = Vec::new();
+    for _ in 0..50 {
+        let t = Instant::now();
+        let r = client.get(&path).send().await.expect("get");
+        assert_eq!(r.status().as_u16(), 200);
+        r.bytes().await.expect("body");
+        sequential.push(t.elapsed());
+    }
+    sequential.sort();
+    eprintln!(
+        "load: one read at a time p50 {:.2} ms p99 {:.2} ms",
+        percentile(&sequential, 50.0).as_secs_f64() * 1e3,
+        percentile(&sequential, 99.0).as_secs_f64() * 1e3
+    );
     let reads = (0..200).map(|_| {
         let (c, p) = (client.clone(), path.clone());
         tokio::spawn(async move {
@@ -736,4 +750,112 @@ async fn two_hundred_concurrent_speed_reads_and_twenty_uploads_all_succeed_quick
     );
     assert_eq!(app.store.road_count().await.expect("count"), 21);
     assert!(p99 < READ_P99_LIMIT, "read p99 {p99:?}");
+}
+
+#[tokio::test]
+async fn an_inline_road_is_stored_with_its_audit_and_an_invalid_one_is_named_under_road() {
+    let app = spawn_app().await;
+    let mut road: Value = serde_json::from_slice(&road_sample("g31.json")).expect("json");
+    let body = json!({"road": road, "vehicles": ["suv"], "conditions": ["dry"]});
+    let r = app
+        .client
+        .post(app.url("/v1/audits"))
+        .json(&body)
+        .send()
+        .await
+        .expect("post");
+    assert_eq!(r.status().as_u16(), 202);
+    let audit: Value = r.json().await.expect("json");
+    let road_id = audit["road_id"].as_str().expect("road id").to_string();
+    let (status, stored) = app.get_json(&format!("/v1/roads/{road_id}")).await;
+    assert_eq!(status, 200);
+    assert_eq!(stored["format"], "native_json");
+    road["grade"] = json!([[0, "steep"]]);
+    let body = json!({"road": road, "vehicles": ["suv"]});
+    let r = app
+        .client
+        .post(app.url("/v1/audits"))
+        .json(&body)
+        .send()
+        .await
+        .expect("post");
+    assert_eq!(r.status().as_u16(), 422);
+    let p: Value = r.json().await.expect("json");
+    assert!(
+        p["field"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("$.road.grade"),
+        "{p}"
+    );
+    assert_eq!(app.store.road_count().await.expect("count"), 1);
+}
+
+#[tokio::test]
+async fn a_custom_vehicle_with_an_inline_tir_file_can_be_audited() {
+    let app = spawn_app().await;
+    let mut params: Value =
+        serde_json::from_str(dvres::vehicle::classes::builtin_json("suv").expect("suv"))
+            .expect("json");
+    params["id"] = json!("inline_tire_suv");
+    params["tire"] = json!({"model": "pac2002", "tir": "my_own_tyre.tir"});
+    let tir = dvres::tire::builtin_tir("suv_235_60R16").expect("built-in tir text");
+    let r = app
+        .client
+        .post(app.url("/v1/vehicles"))
+        .json(&json!({"vehicle": params}))
+        .send()
+        .await
+        .expect("post");
+    assert_eq!(
+        r.status().as_u16(),
+        422,
+        "an unknown tire name without its text"
+    );
+    let r = app
+        .client
+        .post(app.url("/v1/vehicles"))
+        .json(&json!({"vehicle": params, "tir": tir}))
+        .send()
+        .await
+        .expect("post");
+    assert_eq!(r.status().as_u16(), 201);
+    let (_, road) = app
+        .post_road(&road_sample("g31.json"), "application/json")
+        .await;
+    let body =
+        json!({"road_id": road["id"], "vehicles": ["inline_tire_suv"], "conditions": ["dry"]});
+    let a: Value = app
+        .client
+        .post(app.url("/v1/audits"))
+        .json(&body)
+        .send()
+        .await
+        .expect("post")
+        .json()
+        .await
+        .expect("json");
+    let done = app.wait_for_audit(a["id"].as_str().expect("id")).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+}
+
+#[tokio::test]
+async fn the_router_answers_without_a_socket() {
+    use tower::ServiceExt as _;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let url = format!("sqlite://{}", dir.path().join("o.db").display());
+    let store = roadaudit::store::Store::connect(&url).await.expect("store");
+    let state = roadaudit::api::AppState::new(
+        store,
+        std::sync::Arc::new(roadaudit::jobs::DvresEngine),
+        ApiConfig::default(),
+    );
+    let req = axum::http::Request::get("/healthz")
+        .body(axum::body::Body::empty())
+        .expect("request");
+    let response = roadaudit::api::app(state)
+        .oneshot(req)
+        .await
+        .expect("response");
+    assert_eq!(response.status(), 200);
 }

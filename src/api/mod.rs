@@ -74,6 +74,9 @@ pub struct AppState {
     pub metrics: Arc<Metrics>,
     /// Configuration.
     pub config: Arc<ApiConfig>,
+    /// Road imports running at once: one less than the cores (at least 1), so a burst of
+    /// uploads cannot starve the read routes.
+    pub imports: Arc<tokio::sync::Semaphore>,
 }
 
 impl std::fmt::Debug for AppState {
@@ -93,12 +96,15 @@ impl AppState {
             engine.clone(),
             metrics.clone(),
         ));
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let imports = Arc::new(tokio::sync::Semaphore::new(cores.saturating_sub(1).max(1)));
         Self {
             store,
             engine,
             jobs,
             metrics,
             config: Arc::new(config),
+            imports,
         }
     }
 }

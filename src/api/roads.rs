@@ -67,6 +67,12 @@ pub async fn import_and_store(
     bytes: Vec<u8>,
     content_type: Option<String>,
 ) -> Result<StoredRoad, ApiError> {
+    // Imports are CPU-bound: bounded so that a burst of uploads leaves a core for reads.
+    let _permit = state
+        .imports
+        .acquire()
+        .await
+        .map_err(|e| ApiError::Internal(format!("import semaphore: {e}")))?;
     let engine = state.engine.clone();
     let ct = content_type.clone();
     let (bytes, imported) = tokio::task::spawn_blocking(move || {
@@ -164,31 +170,37 @@ pub async fn recommended_speeds(
     Path((road_id, curve_no)): Path<(String, String)>,
     Query(filter): Query<RecommendationFilter>,
 ) -> Result<AppJson<Value>, ApiError> {
-    let curves = state
-        .store
-        .road_curves(&road_id)
-        .await?
-        .ok_or_else(|| ApiError::NotFound {
-            what: "road",
-            id: road_id.clone(),
-        })?;
-    let curve_no: u32 = curve_no
-        .parse()
-        .ok()
-        .filter(|n| curves.iter().any(|c| c.curve_no == *n))
-        .ok_or_else(|| ApiError::NotFound {
-            what: "curve",
-            id: format!("{road_id}/curves/{curve_no}"),
-        })?;
+    let not_found_curve = || ApiError::NotFound {
+        what: "curve",
+        id: format!("{road_id}/curves/{curve_no}"),
+    };
+    let curve_no_u32: u32 = curve_no.parse().map_err(|_| not_found_curve())?;
     let found = state
         .store
         .recommended_speeds(
             &road_id,
-            curve_no,
+            curve_no_u32,
             filter.vehicle.as_deref(),
             filter.condition.as_deref(),
         )
         .await?;
+    // Rows found prove the road and curve exist (the hot path: one query). Otherwise tell
+    // an unknown road or curve apart from "no finished audit" / "filtered out".
+    if !matches!(&found, Some((_, rows)) if !rows.is_empty()) {
+        let curves =
+            state
+                .store
+                .road_curves(&road_id)
+                .await?
+                .ok_or_else(|| ApiError::NotFound {
+                    what: "road",
+                    id: road_id.clone(),
+                })?;
+        if !curves.iter().any(|c| c.curve_no == curve_no_u32) {
+            return Err(not_found_curve());
+        }
+    }
+    let curve_no = curve_no_u32;
     let Some((audit_id, rows)) = found else {
         return Err(ApiError::NoResults(format!(
             "no audit of road {road_id} has finished yet; POST /v1/audits first"

@@ -44,16 +44,26 @@ pub fn run(args: Args) -> Result<(), super::CliError> {
     super::write_output(None, &text)
 }
 
+/// The `--format json` document: `{name, length_m, roughness, warnings, curves:[…]}`.
+#[derive(Debug, serde::Serialize)]
+struct CheckDoc<'a> {
+    name: &'a str,
+    length_m: f64,
+    roughness: String,
+    warnings: Vec<String>,
+    curves: &'a [Curve],
+}
+
 /// The `--format json` document.
 pub fn render_json(imported: &Imported) -> Result<String, super::CliError> {
     let road = &imported.road;
-    let doc = serde_json::json!({
-        "name": road.name(),
-        "length_m": road.length_m(),
-        "roughness": road.roughness_description(),
-        "warnings": imported.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
-        "curves": road.curves(),
-    });
+    let doc = CheckDoc {
+        name: road.name(),
+        length_m: road.length_m(),
+        roughness: road.roughness_description(),
+        warnings: imported.warnings.iter().map(|w| w.to_string()).collect(),
+        curves: road.curves(),
+    };
     serde_json::to_string_pretty(&doc)
         .map(|mut s| {
             s.push('\n');
@@ -124,4 +134,59 @@ pub fn render_table(imported: &Imported) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ROAD: &str = r#"{"name": "t", "lane_width_m": 3.5,
+        "radius_m": [[0, null], [100, null], [160, -250.0], [300, -250.0], [360, null], [500, null]],
+        "cross_slope": [[0, -0.02], [100, -0.02], [160, -0.15], [300, -0.15], [360, -0.02], [500, -0.02]],
+        "grade": [[0, 0.0], [500, 0.0]],
+        "friction_left": [[0, 0.8], [500, 0.8]], "friction_right": [[0, 0.8], [500, 0.8]],
+        "roughness": null}"#;
+
+    #[test]
+    fn json_output_has_the_contract_fields_and_the_curve_objects() {
+        let imported = import(ROAD.as_bytes(), None).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&render_json(&imported).unwrap()).unwrap();
+        assert_eq!(v["name"], "t");
+        assert_eq!(v["length_m"], 500.0);
+        assert_eq!(v["curves"].as_array().unwrap().len(), 1);
+        assert_eq!(v["curves"][0]["direction"], "right");
+        assert!((v["curves"][0]["superelevation"].as_f64().unwrap() - 0.15).abs() < 1e-9);
+        assert!(v["warnings"][0].as_str().unwrap().contains("cross slope"));
+    }
+
+    #[test]
+    fn the_table_lists_warnings_and_one_row_per_curve() {
+        let imported = import(ROAD.as_bytes(), None).unwrap();
+        let t = render_table(&imported);
+        assert!(t.contains("warning:"));
+        assert!(t.contains("curves:     1"));
+        assert!(t
+            .lines()
+            .any(|l| l.trim_start().starts_with("1 ") && l.contains("right")));
+    }
+
+    #[test]
+    fn a_rejected_file_is_an_input_error_naming_file_and_location() {
+        let dir = std::env::temp_dir().join(format!("roadaudit-check-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("bad.json");
+        std::fs::write(&path, ROAD.replace("[160, -250.0]", "[60, -250.0]")).unwrap();
+        let e = run(Args {
+            file: path.clone(),
+            format: CheckFormat::Table,
+        })
+        .unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        let msg = e.to_string();
+        assert!(
+            msg.contains("bad.json") && msg.contains("$.radius_m[2][0]"),
+            "{msg}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -192,8 +192,11 @@ impl JobRunner {
                 _ = tick.tick() => {
                     let now = (done.load(Ordering::Relaxed), total.load(Ordering::Relaxed));
                     if now != written {
-                        self.store.update_progress(&id, now.0, now.1).await?;
-                        written = now;
+                        // Progress is advisory: a failed write must not abandon the run.
+                        match self.store.update_progress(&id, now.0, now.1).await {
+                            Ok(()) => written = now,
+                            Err(e) => tracing::warn!(error = %e, "progress not written"),
+                        }
                     }
                 }
             }
@@ -207,14 +210,19 @@ impl JobRunner {
 
         let outcome = match joined {
             Ok(Ok(report)) => {
-                self.store
-                    .update_progress(&id, runs, total.load(Ordering::Relaxed).max(runs))
-                    .await?;
-                if self
+                let _ = self
                     .store
-                    .finish_success(&id, &row.road_id, &report)
-                    .await?
-                {
+                    .update_progress(&id, runs, total.load(Ordering::Relaxed).max(runs))
+                    .await;
+                let stored = match self.store.finish_success(&id, &row.road_id, &report).await {
+                    Ok(stored) => stored,
+                    Err(e) => {
+                        // Nothing was committed; queue it again rather than leave it running.
+                        let _ = self.store.requeue(&id).await;
+                        return Err(e);
+                    }
+                };
+                if stored {
                     tracing::info!(
                         runs,
                         elapsed_s = started.elapsed().as_secs_f64(),

@@ -703,12 +703,14 @@ impl Store {
         vehicle: Option<&str>,
         condition: Option<&str>,
     ) -> Result<Option<(String, Vec<StoredResult>)>, StoreError> {
+        // One connection for both statements (one pool round trip on the hot read path).
+        let mut conn = self.pool.acquire().await?;
         let audit_id: Option<String> = sqlx::query_scalar(
             "SELECT id FROM audits WHERE road_id = ? AND status = 'succeeded' \
              ORDER BY finished_at DESC, seq DESC LIMIT 1",
         )
         .bind(road_id)
-        .fetch_optional(&self.pool)
+        .fetch_optional(&mut *conn)
         .await?;
         let Some(audit_id) = audit_id else {
             return Ok(None);
@@ -724,7 +726,7 @@ impl Store {
         .bind(vehicle)
         .bind(condition)
         .bind(condition)
-        .fetch_all(&self.pool)
+        .fetch_all(&mut *conn)
         .await?;
         let results = rows
             .iter()

@@ -11,7 +11,10 @@ fn probe() {
     let road = dvres::road::import(&text, None).expect("road").road;
     let curve = road.curves()[0].clone();
     let mut line = String::new();
-    for (veh, speed) in [("truck", 75.0), ("truck", 85.0), ("heavy_duty", 60.0), ("bus", 80.0), ("suv", 80.0), ("sedan", 120.0)] {
+    let runs = std::env::var("RUNS").unwrap_or("truck:75,truck:85,heavy_duty:60,bus:80,suv:80,sedan:120".into());
+    for item in runs.split(',') {
+        let (veh, speed) = item.split_once(':').unwrap();
+        let speed: f64 = speed.parse().unwrap();
         let v = dvres::vehicle::classes::builtin(veh).expect("veh");
         let dv = DriverVehicle::from_vehicle(&v);
         let surf = ConditionSurface::new(&road, Condition::Dry);
@@ -20,8 +23,9 @@ fn probe() {
         let mut d = PreviewDriver::new(dv, params, SpeedMode::Constant { target_speed_mps: speed / 3.6 }).unwrap();
         let spec = dvres::sim::RunSpec { start_station_m: curve.start_station_m - 100.0_f64.max(speed / 3.6 * 3.0), end_station_m: curve.end_station_m + 50.0, initial_speed_mps: speed / 3.6, ..Default::default() };
         let t = dvres::sim::run(&v, &surf, &mut d, &spec).expect("run");
+        if std::env::var("TRACE").is_ok() { for i in (0..t.len()).step_by(100) { eprintln!("  s {:.1} v {:.2} off {:.3} r {:.4} sw {:.1} beta {:.2} head {:.3}", t.station_m[i], t.speed_mps[i], t.lateral_offset_m[i], t.yaw_rate_radps[i], t.steer_wheel_deg[i], t.sideslip_deg[i], 0.0); } }
         let ev = evaluate_run(&t, &surf, &curve, v.width_m(), speed);
-        line += &format!("{veh}@{speed}: {:.3}  ", ev.metrics.lateral_deviation_max_m);
+        line += &format!("{veh}@{speed}: {:.3} {:?} util {:.2} ltr {:.2} axles {:?}\n", ev.metrics.lateral_deviation_max_m, ev.metrics.outcome, ev.metrics.friction_utilisation_max, ev.metrics.ltr_max, ev.metrics.ltr_max_per_axle.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>());
     }
     eprintln!("RESULT {line}");
 }

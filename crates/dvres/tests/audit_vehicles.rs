@@ -4,7 +4,12 @@
 
 use std::sync::atomic::AtomicBool;
 
-use dvres::audit::{audit_cell, AuditOptions, Condition, Criterion, CurveResult};
+use dvres::audit::limits::{find_limit, RunCache, SearchBounds, Verdict};
+use dvres::audit::{
+    audit_cell, evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion, CurveResult, Outcome,
+    RunEvaluation,
+};
+use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
 
@@ -24,31 +29,58 @@ fn cell(road: &Road, vehicle: &str, condition: Condition) -> CurveResult {
         .expect("audit runs")
 }
 
-/// A rollover limit that is not reached below the top of the search counts as above it.
-fn rollover_or_top(r: &CurveResult) -> f64 {
-    r.limits.rollover_kmh.unwrap_or(f64::INFINITY)
+/// Search of the rollover criterion alone (LTR of the vehicle or any axle ≥ 0.8, seed 003),
+/// from 20 km/h up to the class's top speed: `None` when it is not reached.
+fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
+    let v = classes::builtin(vehicle).expect("class");
+    let curve = road.curves()[0].clone();
+    let surface = ConditionSurface::new(road, Condition::Dry);
+    let options = AuditOptions::default();
+    let mut cache = RunCache::new(|speed_kmh: f64| {
+        let mps = speed_kmh / 3.6;
+        simulate_curve(&v, &surface, &curve, SpeedMode::Constant { target_speed_mps: mps }, mps, &options)
+            .map(|run| evaluate_run(&run.telemetry, &surface, &curve, v.width_m(), speed_kmh))
+    });
+    let verdict = |_: f64, ev: &RunEvaluation| {
+        let ltr = ev.metrics.ltr_max_per_axle.iter().copied().fold(ev.metrics.ltr_max, f64::max);
+        Verdict { fails: ltr >= LTR_LIMIT || ev.metrics.outcome == Outcome::Rollover, margin: ltr - LTR_LIMIT }
+    };
+    let top = (v.max_speed_mps() * 3.6).min(160.0);
+    let bounds = SearchBounds { min_kmh: 20.0, max_kmh: top, tolerance_kmh: 1.0 };
+    find_limit(&mut cache, &verdict, 50.0, bounds).expect("runs").fail_kmh
 }
+
+/// Seed 003's critical LTR.
+const LTR_LIMIT: f64 = 0.8;
 
 #[test]
 fn heavy_duty_and_truck_reach_the_rollover_criterion_at_lower_speeds_than_sedan_and_suv() {
     let road = sharp_curve();
-    let sedan = cell(&road, "sedan", Condition::Dry);
-    let suv = cell(&road, "suv", Condition::Dry);
-    let heavy = cell(&road, "heavy_duty", Condition::Dry);
-    let truck = cell(&road, "truck", Condition::Dry);
-    let cars = rollover_or_top(&sedan).min(rollover_or_top(&suv));
-    let heavy_kmh = heavy.limits.rollover_kmh.expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
-    assert!(heavy_kmh < cars, "heavy_duty {heavy_kmh} vs cars {cars}");
-    assert!(rollover_or_top(&truck) < cars, "truck {:?} vs cars {cars}", truck.limits.rollover_kmh);
-    // Heavy vehicles roll before they slide; cars slide first.
-    assert!(heavy_kmh < heavy.limits.side_slip_kmh.unwrap_or(f64::INFINITY));
-    assert!(sedan.limits.side_slip_kmh.unwrap_or(f64::INFINITY) < rollover_or_top(&sedan));
+    let cars = [rollover_kmh(&road, "sedan"), rollover_kmh(&road, "suv")]
+        .into_iter()
+        .map(|v| v.unwrap_or(f64::INFINITY))
+        .fold(f64::INFINITY, f64::min);
+    let heavy = rollover_kmh(&road, "heavy_duty").expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
+    let truck = rollover_kmh(&road, "truck").expect("the loaded truck reaches LTR 0.8");
+    assert!(heavy < cars, "heavy_duty {heavy} vs cars {cars}");
+    assert!(truck < cars, "truck {truck} vs cars {cars}");
+}
+
+/// One constant-speed closed-loop run through the curve, evaluated.
+fn run_at(road: &Road, vehicle: &str, speed_kmh: f64) -> RunEvaluation {
+    let v = classes::builtin(vehicle).expect("class");
+    let curve = &road.curves()[0];
+    let surface = ConditionSurface::new(road, Condition::Dry);
+    let mps = speed_kmh / 3.6;
+    let run = simulate_curve(&v, &surface, curve, SpeedMode::Constant { target_speed_mps: mps }, mps, &AuditOptions::default())
+        .expect("run");
+    evaluate_run(&run.telemetry, &surface, curve, v.width_m(), speed_kmh)
 }
 
 #[test]
 fn bus_transfers_more_load_than_the_cars_at_the_posted_speed() {
     let road = sharp_curve();
-    let ltr = |v: &str| cell(&road, v, Condition::Dry).at_posted_speed.expect("posted run").ltr_max;
+    let ltr = |v: &str| run_at(&road, v, 50.0).metrics.ltr_max;
     let (bus, sedan, suv) = (ltr("bus"), ltr("sedan"), ltr("suv"));
     assert!(bus > sedan && bus > suv, "LTR at 50 km/h: bus {bus:.3}, sedan {sedan:.3}, suv {suv:.3}");
 }

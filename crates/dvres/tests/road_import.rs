@@ -17,7 +17,8 @@ fn g31_json(radius: &str, friction_left: &str) -> String {
     )
 }
 
-const RADIUS: &str = "[[0, null], [150, null], [210, 287.0], [420, 287.0], [480, null], [700, null]]";
+const RADIUS: &str =
+    "[[0, null], [150, null], [210, 287.0], [420, 287.0], [480, null], [700, null]]";
 const MU: &str = "[[0, 0.7], [700, 0.7]]";
 
 fn err(text: &str, ct: Option<&str>) -> RoadError {
@@ -60,7 +61,10 @@ fn a_zero_radius_is_rejected() {
 
 #[test]
 fn friction_outside_zero_to_one_and_a_half_is_rejected() {
-    let e = err(&g31_json(RADIUS, "[[0, 0.7], [300, 1.6], [700, 0.7]]"), None);
+    let e = err(
+        &g31_json(RADIUS, "[[0, 0.7], [300, 1.6], [700, 0.7]]"),
+        None,
+    );
     assert_eq!(e.location(), Some("$.friction_left[1][1]"), "{e}");
     assert!(e.to_string().contains("between 0 and 1.5"), "{e}");
 }
@@ -74,7 +78,10 @@ fn a_channel_that_does_not_cover_the_road_is_rejected() {
 
 #[test]
 fn both_or_neither_radius_and_curvature_are_rejected() {
-    let both = g31_json(RADIUS, MU).replace("\"grade\"", "\"curvature_per_m\": [[0, 0], [700, 0]], \"grade\"");
+    let both = g31_json(RADIUS, MU).replace(
+        "\"grade\"",
+        "\"curvature_per_m\": [[0, 0], [700, 0]], \"grade\"",
+    );
     assert!(err(&both, None).to_string().contains("both"));
     let neither = g31_json(RADIUS, MU).replace("\"radius_m\"", "\"radius_typo\"");
     assert!(err(&neither, None).to_string().contains("neither"));
@@ -82,12 +89,18 @@ fn both_or_neither_radius_and_curvature_are_rejected() {
 
 #[test]
 fn empty_files_and_malformed_json_are_rejected() {
-    assert!(matches!(err("   \n", Some("application/json")), RoadError::Empty { .. }));
+    assert!(matches!(
+        err("   \n", Some("application/json")),
+        RoadError::Empty { .. }
+    ));
     assert!(matches!(err("", Some("text/csv")), RoadError::Empty { .. }));
     let e = err("{\"name\": \"x\",\n \"radius_m\": [[0, null],, ]}", None);
     assert!(matches!(e, RoadError::Syntax { .. }), "{e}");
     assert!(e.location().unwrap().starts_with("line 2"), "{e}");
-    assert!(matches!(err("<LandXML/>", Some("application/xml")), RoadError::UnsupportedFormat { .. }));
+    assert!(matches!(
+        err("<LandXML/>", Some("application/xml")),
+        RoadError::UnsupportedFormat { .. }
+    ));
 }
 
 #[test]
@@ -95,12 +108,27 @@ fn unusual_values_are_warnings_not_errors() {
     let radius = "[[0, null], [150, null], [210, 12.0], [420, 12.0], [480, null], [700, null]]";
     let text = g31_json(radius, MU)
         .replace("[210, 0.054], [420, 0.054]", "[210, 0.2], [420, 0.2]")
-        .replace("\"grade\": [[0, 0.0], [700, 0.0]]", "\"grade\": [[0, 0.15], [700, 0.15]]");
+        .replace(
+            "\"grade\": [[0, 0.0], [700, 0.0]]",
+            "\"grade\": [[0, 0.15], [700, 0.15]]",
+        );
     let imp = import(text.as_bytes(), None).unwrap();
     let all: Vec<String> = imp.warnings.iter().map(|w| w.to_string()).collect();
-    assert!(all.iter().any(|w| w.starts_with("$.radius_m[2][1]") && w.contains("under 15")), "{all:?}");
-    assert!(all.iter().any(|w| w.starts_with("$.cross_slope[2][1]") && w.contains("±0.12")), "{all:?}");
-    assert!(all.iter().any(|w| w.starts_with("$.grade[0][1]") && w.contains("(and 1 more")), "{all:?}");
+    assert!(
+        all.iter()
+            .any(|w| w.starts_with("$.radius_m[2][1]") && w.contains("under 15")),
+        "{all:?}"
+    );
+    assert!(
+        all.iter()
+            .any(|w| w.starts_with("$.cross_slope[2][1]") && w.contains("±0.12")),
+        "{all:?}"
+    );
+    assert!(
+        all.iter()
+            .any(|w| w.starts_with("$.grade[0][1]") && w.contains("(and 1 more")),
+        "{all:?}"
+    );
 }
 
 const CSV: &str = "\

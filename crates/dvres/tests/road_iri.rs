@@ -25,9 +25,19 @@ fn transition_matrix_and_input_vector_match_the_astm_test_vectors() {
     let (st, pr) = transition(0.25);
     for r in 0..4 {
         for c in 0..4 {
-            assert!(rel(st[(r, c)], ST_025[r][c]) < TOL_REL, "ST[{r}][{c}] {} vs {}", st[(r, c)], ST_025[r][c]);
+            assert!(
+                rel(st[(r, c)], ST_025[r][c]) < TOL_REL,
+                "ST[{r}][{c}] {} vs {}",
+                st[(r, c)],
+                ST_025[r][c]
+            );
         }
-        assert!(rel(pr[r], PR_025[r]) < TOL_REL, "PR[{r}] {} vs {}", pr[r], PR_025[r]);
+        assert!(
+            rel(pr[r], PR_025[r]) < TOL_REL,
+            "PR[{r}] {} vs {}",
+            pr[r],
+            PR_025[r]
+        );
     }
 }
 
@@ -45,7 +55,10 @@ fn whole_run_iri_of_a_sinusoid_matches_the_quarter_car_frequency_response() {
         let p = sinusoid(amp, wavelength, dx, 8000.0);
         let got = iri_m_per_km(&p, dx).unwrap();
         let expected = sinusoid_iri_m_per_km(amp, wavelength, dx);
-        assert!(rel(got, expected) < TOL_REL, "λ {wavelength} m: {got} vs {expected}");
+        assert!(
+            rel(got, expected) < TOL_REL,
+            "λ {wavelength} m: {got} vs {expected}"
+        );
     }
 }
 

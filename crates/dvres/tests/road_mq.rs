@@ -28,11 +28,18 @@ fn jittered_stations(n: usize, spacing_m: f64) -> Vec<f64> {
 #[test]
 fn mq_interpolant_passes_through_every_sample_including_window_overlaps() {
     let xs = jittered_stations(400, 5.0);
-    let ys: Vec<f64> = xs.iter().map(|s| (s / 37.0).sin() + 0.3 * (s / 11.0).cos()).collect();
+    let ys: Vec<f64> = xs
+        .iter()
+        .map(|s| (s / 37.0).sin() + 0.3 * (s / 11.0).cos())
+        .collect();
     let f = Interpolant::new(&xs, &ys, &mq()).unwrap();
     assert_eq!(f.method(), InterpolationMethod::Mq);
     for (x, y) in xs.iter().zip(&ys) {
-        assert!((f.value_at(*x) - y).abs() < TOL_AT_SAMPLES, "at {x}: {} vs {y}", f.value_at(*x));
+        assert!(
+            (f.value_at(*x) - y).abs() < TOL_AT_SAMPLES,
+            "at {x}: {} vs {y}",
+            f.value_at(*x)
+        );
     }
 }
 
@@ -46,7 +53,10 @@ fn mq_reproduces_a_smooth_function_between_samples_better_than_linear() {
     let lin = Interpolant::new(
         &xs,
         &ys,
-        &InterpolationParams { method: InterpolationMethod::Linear, shape_parameter_m: None },
+        &InterpolationParams {
+            method: InterpolationMethod::Linear,
+            shape_parameter_m: None,
+        },
     )
     .unwrap();
     let (mut err_mq, mut err_lin) = (0.0f64, 0.0f64);
@@ -57,18 +67,30 @@ fn mq_reproduces_a_smooth_function_between_samples_better_than_linear() {
     }
     // Linear interpolation's error bound h²/8·max|g''| = 25/8·(2π/200)².
     let lin_bound = 25.0 / 8.0 * (2.0 * std::f64::consts::PI / wavelength).powi(2);
-    assert!(err_lin <= lin_bound * 1.0001, "linear {err_lin} vs bound {lin_bound}");
+    assert!(
+        err_lin <= lin_bound * 1.0001,
+        "linear {err_lin} vs bound {lin_bound}"
+    );
     assert!(err_mq < TOL_SMOOTH, "MQ max error {err_mq}");
-    assert!(err_mq < err_lin / 5.0, "MQ {err_mq} should beat linear {err_lin} by 5x");
+    assert!(
+        err_mq < err_lin / 5.0,
+        "MQ {err_mq} should beat linear {err_lin} by 5x"
+    );
 }
 
 #[test]
 fn mq_does_not_overshoot_a_tangent_to_arc_step_in_curvature() {
     let kappa = 1.0 / 300.0;
     let xs: Vec<f64> = (0..=80).map(|i| 5.0 * i as f64).collect();
-    let ys: Vec<f64> = xs.iter().map(|&s| if s < 200.0 { 0.0 } else { kappa }).collect();
+    let ys: Vec<f64> = xs
+        .iter()
+        .map(|&s| if s < 200.0 { 0.0 } else { kappa })
+        .collect();
     for shape in [None, Some(2.0), Some(25.0)] {
-        let p = InterpolationParams { method: InterpolationMethod::Mq, shape_parameter_m: shape };
+        let p = InterpolationParams {
+            method: InterpolationMethod::Mq,
+            shape_parameter_m: shape,
+        };
         let f = Interpolant::new(&xs, &ys, &p).unwrap();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..=4000 {
@@ -76,8 +98,14 @@ fn mq_does_not_overshoot_a_tangent_to_arc_step_in_curvature() {
             lo = lo.min(v);
             hi = hi.max(v);
         }
-        assert!(hi <= kappa * (1.0 + TOL_OVERSHOOT_REL), "shape {shape:?}: max {hi}");
-        assert!(lo >= -kappa * TOL_OVERSHOOT_REL, "shape {shape:?}: min {lo}");
+        assert!(
+            hi <= kappa * (1.0 + TOL_OVERSHOOT_REL),
+            "shape {shape:?}: max {hi}"
+        );
+        assert!(
+            lo >= -kappa * TOL_OVERSHOOT_REL,
+            "shape {shape:?}: min {lo}"
+        );
     }
 }
 
@@ -90,7 +118,11 @@ fn a_plateau_between_sparse_design_samples_stays_flat() {
     let f = Interpolant::new(&xs, &ys, &mq()).unwrap();
     for i in 0..=210 {
         let s = 210.0 + i as f64;
-        assert!((f.value_at(s) - k).abs() <= k * TOL_OVERSHOOT_REL, "at {s}: {}", f.value_at(s));
+        assert!(
+            (f.value_at(s) - k).abs() <= k * TOL_OVERSHOOT_REL,
+            "at {s}: {}",
+            f.value_at(s)
+        );
     }
 }
 
@@ -98,7 +130,10 @@ fn a_plateau_between_sparse_design_samples_stays_flat() {
 fn linear_method_is_exactly_piecewise_linear() {
     let xs = [0.0, 10.0, 30.0];
     let ys = [1.0, 3.0, -1.0];
-    let p = InterpolationParams { method: InterpolationMethod::Linear, shape_parameter_m: None };
+    let p = InterpolationParams {
+        method: InterpolationMethod::Linear,
+        shape_parameter_m: None,
+    };
     let f = Interpolant::new(&xs, &ys, &p).unwrap();
     assert!((f.value_at(5.0) - 2.0).abs() < 1e-15);
     assert!((f.value_at(20.0) - 1.0).abs() < 1e-15);
@@ -111,8 +146,14 @@ fn a_hundred_kilometre_channel_sampled_every_five_metres_stays_well_conditioned(
     let f = Interpolant::new(&xs, &ys, &mq()).unwrap();
     let shapes = f.shape_parameters_m();
     assert!(shapes.len() > 1000, "{} windows", shapes.len());
-    assert!(shapes.iter().all(|r| (2.5..=6.6).contains(r)), "shape parameters outside [h/2, h]");
+    assert!(
+        shapes.iter().all(|r| (2.5..=6.6).contains(r)),
+        "shape parameters outside [h/2, h]"
+    );
     for (x, y) in xs.iter().zip(&ys).step_by(7) {
-        assert!((f.value_at(*x) - y).abs() < TOL_AT_SAMPLES * 0.003, "at {x}");
+        assert!(
+            (f.value_at(*x) - y).abs() < TOL_AT_SAMPLES * 0.003,
+            "at {x}"
+        );
     }
 }

@@ -15,15 +15,25 @@ const TOL_IRI_REL: f64 = 0.06;
 
 #[test]
 fn generated_profiles_have_the_psd_of_their_class() {
-    for (i, class) in [RoughnessClass::A, RoughnessClass::B, RoughnessClass::C, RoughnessClass::D, RoughnessClass::H]
-        .into_iter()
-        .enumerate()
+    for (i, class) in [
+        RoughnessClass::A,
+        RoughnessClass::B,
+        RoughnessClass::C,
+        RoughnessClass::D,
+        RoughnessClass::H,
+    ]
+    .into_iter()
+    .enumerate()
     {
         let (left, right) = generate_tracks(class, 11 + i as u64, 3000.0);
         for track in [&left, &right] {
             let gd = estimate_gd_n0_m3(track, GENERATED_SPACING_M).unwrap();
             let rel = (gd - class.gd_n0_m3()).abs() / class.gd_n0_m3();
-            assert!(rel < TOL_GD_REL, "class {class:?}: fitted {gd:e} vs {:e}", class.gd_n0_m3());
+            assert!(
+                rel < TOL_GD_REL,
+                "class {class:?}: fitted {gd:e} vs {:e}",
+                class.gd_n0_m3()
+            );
             assert_eq!(RoughnessClass::from_gd_n0_m3(gd), class);
         }
     }
@@ -34,7 +44,11 @@ fn the_psd_falls_with_waviness_two() {
     let (left, _) = generate_tracks(RoughnessClass::C, 3, 4000.0);
     let psd = welch_psd(&left, GENERATED_SPACING_M, 1024);
     let band = |lo: f64, hi: f64| {
-        let v: Vec<f64> = psd.iter().filter(|(n, _)| *n >= lo && *n < hi).map(|(_, g)| *g).collect();
+        let v: Vec<f64> = psd
+            .iter()
+            .filter(|(n, _)| *n >= lo && *n < hi)
+            .map(|(_, g)| *g)
+            .collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
     // One decade apart: a w = 2 spectrum drops by 100 (band means at geometric centres).
@@ -96,6 +110,9 @@ fn iri_of_a_generated_profile_matches_the_prediction_from_its_spectrum() {
     let predicted = predicted_iri_m_per_km(class, GENERATED_SPACING_M);
     for track in [left, right] {
         let iri = iri_m_per_km(&track, GENERATED_SPACING_M).unwrap();
-        assert!((iri / predicted - 1.0).abs() < TOL_IRI_REL, "IRI {iri} vs predicted {predicted}");
+        assert!(
+            (iri / predicted - 1.0).abs() < TOL_IRI_REL,
+            "IRI {iri} vs predicted {predicted}"
+        );
     }
 }

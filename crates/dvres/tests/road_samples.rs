@@ -14,11 +14,26 @@ fn sample(name: &str) -> Imported {
 
 fn check(imp: &Imported, designed: &[(Direction, f64, f64)], tol_rel: f64) {
     let curves = imp.road.curves();
-    assert_eq!(curves.len(), designed.len(), "{}: {curves:#?}", imp.road.name());
+    assert_eq!(
+        curves.len(),
+        designed.len(),
+        "{}: {curves:#?}",
+        imp.road.name()
+    );
     for (c, (dir, r, e)) in curves.iter().zip(designed) {
         assert_eq!(c.direction, *dir, "curve {}", c.curve_no);
-        assert!((c.min_radius_m - r).abs() <= tol_rel * r, "curve {}: R {} vs {r}", c.curve_no, c.min_radius_m);
-        assert!((c.superelevation - e).abs() < 0.005, "curve {}: e {} vs {e}", c.curve_no, c.superelevation);
+        assert!(
+            (c.min_radius_m - r).abs() <= tol_rel * r,
+            "curve {}: R {} vs {r}",
+            c.curve_no,
+            c.min_radius_m
+        );
+        assert!(
+            (c.superelevation - e).abs() < 0.005,
+            "curve {}: e {} vs {e}",
+            c.curve_no,
+            c.superelevation
+        );
     }
 }
 
@@ -63,7 +78,11 @@ fn the_mountain_road_has_a_hairpin_a_compound_curve_a_reverse_pair_and_an_advers
         1e-3,
     );
     let c = imp.road.curves();
-    assert!(c[0].deflection_deg > 170.0, "hairpin deflection {}", c[0].deflection_deg);
+    assert!(
+        c[0].deflection_deg > 170.0,
+        "hairpin deflection {}",
+        c[0].deflection_deg
+    );
     assert!(c[4].adverse_superelevation && c.iter().take(4).all(|c| !c.adverse_superelevation));
     // The reverse pair meets at its inflection point.
     assert!(c[3].start_station_m - c[2].end_station_m < 2.0);
@@ -80,13 +99,24 @@ fn the_noisy_survey_csv_gives_the_designed_curves_within_three_percent() {
     ];
     check(&imp, &designed, TOL_RADIUS_REL);
     // Designed curve extents (tangent point to tangent point), m.
-    let extents = [(250.0, 520.0), (770.0, 1130.0), (1380.0, 1580.0), (1780.0, 2080.0)];
+    let extents = [
+        (250.0, 520.0),
+        (770.0, 1130.0),
+        (1380.0, 1580.0),
+        (1780.0, 2080.0),
+    ];
     for (c, (a, b)) in imp.road.curves().iter().zip(extents) {
-        assert!((c.start_station_m - a).abs() < 10.0 && (c.end_station_m - b).abs() < 10.0, "{c:?}");
+        assert!(
+            (c.start_station_m - a).abs() < 10.0 && (c.end_station_m - b).abs() < 10.0,
+            "{c:?}"
+        );
     }
     // The split-friction stretch 1150–1500 m lies under curve 3's right wheel path.
     let c3 = &imp.road.curves()[2];
-    assert!(c3.min_friction_right < 0.4 && c3.min_friction_left > 0.65, "{c3:?}");
+    assert!(
+        c3.min_friction_right < 0.4 && c3.min_friction_left > 0.65,
+        "{c3:?}"
+    );
     assert!(imp.road.centerline(1300.0).friction_right < 0.4);
 }
 
@@ -94,11 +124,19 @@ fn the_noisy_survey_csv_gives_the_designed_curves_within_three_percent() {
 fn the_noisy_survey_profile_json_reports_iri_and_an_iso_class_per_curve() {
     let imp = sample("noisy_survey_profile.json");
     assert_eq!(imp.road.curves().len(), 4);
-    assert!(imp.road.roughness_description().starts_with("measured profile"));
+    assert!(imp
+        .road
+        .roughness_description()
+        .starts_with("measured profile"));
     for c in imp.road.curves() {
         let iri = c.iri_m_per_km.unwrap();
         assert!((4.0..16.0).contains(&iri), "curve {} IRI {iri}", c.curve_no);
-        assert_eq!(c.iso8608_class.as_deref(), Some("C"), "curve {}", c.curve_no);
+        assert_eq!(
+            c.iso8608_class.as_deref(),
+            Some("C"),
+            "curve {}",
+            c.curve_no
+        );
     }
     assert_eq!(imp.road.iri_segments().len(), 23);
 }

@@ -37,7 +37,12 @@ fn a_constant_curvature_road_is_a_circle() {
     for s in [0.0, 0.3, 123.37, 314.159, 599.9, 600.0] {
         let c = rd.centerline(s);
         let (x, y) = (r_m * (s / r_m).sin(), r_m * (1.0 - (s / r_m).cos()));
-        assert!((c.x_m - x).abs() < TOL_POS_M && (c.y_m - y).abs() < TOL_POS_M, "s {s}: ({}, {}) vs ({x}, {y})", c.x_m, c.y_m);
+        assert!(
+            (c.x_m - x).abs() < TOL_POS_M && (c.y_m - y).abs() < TOL_POS_M,
+            "s {s}: ({}, {}) vs ({x}, {y})",
+            c.x_m,
+            c.y_m
+        );
         assert!((c.heading_rad - s / r_m).abs() < 1e-9);
         assert!((c.curvature_per_m - 1.0 / r_m).abs() < 1e-12);
     }
@@ -51,11 +56,22 @@ fn surface_at_projects_offset_points_back_to_their_station_and_offset() {
     for s in [5.0, 77.7, 200.0, 290.0] {
         for d in [-3.0, -0.8, 0.0, 0.8, 3.0] {
             let c = rd.centerline(s);
-            let (x, y) = (c.x_m - d * c.heading_rad.sin(), c.y_m + d * c.heading_rad.cos());
+            let (x, y) = (
+                c.x_m - d * c.heading_rad.sin(),
+                c.y_m + d * c.heading_rad.cos(),
+            );
             for hint in [s + 4.0, s - 10.0, 0.0] {
                 let p = rd.surface_at(x, y, hint);
-                assert!((p.station_m - s).abs() < TOL_PROJ_M, "s {s} d {d} hint {hint}: {}", p.station_m);
-                assert!((p.lateral_offset_m - d).abs() < TOL_PROJ_M, "s {s} d {d}: {}", p.lateral_offset_m);
+                assert!(
+                    (p.station_m - s).abs() < TOL_PROJ_M,
+                    "s {s} d {d} hint {hint}: {}",
+                    p.station_m
+                );
+                assert!(
+                    (p.lateral_offset_m - d).abs() < TOL_PROJ_M,
+                    "s {s} d {d}: {}",
+                    p.lateral_offset_m
+                );
             }
         }
     }
@@ -69,20 +85,36 @@ fn a_hairpin_projection_survives_a_far_away_hint() {
     let s = 0.25 * len;
     let c = rd.centerline(s);
     let d = 2.5;
-    let (x, y) = (c.x_m - d * c.heading_rad.sin(), c.y_m + d * c.heading_rad.cos());
+    let (x, y) = (
+        c.x_m - d * c.heading_rad.sin(),
+        c.y_m + d * c.heading_rad.cos(),
+    );
     let p = rd.surface_at(x, y, len);
-    assert!((p.station_m - s).abs() < TOL_PROJ_M && (p.lateral_offset_m - d).abs() < TOL_PROJ_M, "{p:?}");
+    assert!(
+        (p.station_m - s).abs() < TOL_PROJ_M && (p.lateral_offset_m - d).abs() < TOL_PROJ_M,
+        "{p:?}"
+    );
 }
 
 #[test]
 fn height_normal_and_friction_follow_cross_slope_grade_and_the_wheel_path() {
     let (cs, g) = (0.05, 0.03);
     let rd = road(&spec(0.0, 500.0, cs, g));
-    let plane = PlaneSurface { cross_slope: cs, grade: g, friction: 0.8, ..Default::default() };
+    let plane = PlaneSurface {
+        cross_slope: cs,
+        grade: g,
+        friction: 0.8,
+        ..Default::default()
+    };
     for (x, y) in [(100.0, 1.0), (250.0, -1.0), (400.0, 0.0)] {
         let p = rd.surface_at(x, y, x);
         let q = plane.surface_at(x, y, x);
-        assert!((p.height_m - q.height_m).abs() < 1e-9, "height {} vs {}", p.height_m, q.height_m);
+        assert!(
+            (p.height_m - q.height_m).abs() < 1e-9,
+            "height {} vs {}",
+            p.height_m,
+            q.height_m
+        );
         assert!((p.normal_world - q.normal_world).norm() < 1e-12);
         assert_eq!(p.friction, if y >= 0.0 { 0.8 } else { 0.4 });
     }
@@ -97,7 +129,11 @@ fn the_normal_turns_with_the_heading() {
     let p = rd.surface_at(c.x_m, c.y_m, s);
     // Heading 90°: left is −x, so the normal's horizontal part points to −x.
     let expected = nalgebra::Vector3::new(-0.06, 0.0, 1.0).normalize();
-    assert!((p.normal_world - expected).norm() < 1e-6, "{:?}", p.normal_world);
+    assert!(
+        (p.normal_world - expected).norm() < 1e-6,
+        "{:?}",
+        p.normal_world
+    );
 }
 
 #[test]
@@ -114,7 +150,9 @@ fn the_centerline_extends_straight_and_level_beyond_both_ends() {
     let before = rd.centerline(-20.0);
     assert!((before.x_m + 20.0).abs() < 1e-9 && before.y_m.abs() < 1e-9);
     let p = rd.surface_at(-15.0, 0.5, -15.0);
-    assert!((p.station_m + 15.0).abs() < TOL_PROJ_M && (p.lateral_offset_m - 0.5).abs() < TOL_PROJ_M);
+    assert!(
+        (p.station_m + 15.0).abs() < TOL_PROJ_M && (p.lateral_offset_m - 0.5).abs() < TOL_PROJ_M
+    );
 }
 
 #[test]

@@ -33,13 +33,24 @@ impl Surface for BrokenRoad {
 }
 
 fn spec(model: ModelKind) -> RunSpec {
-    RunSpec { start_station_m: 10.0, end_station_m: 900.0, initial_speed_mps: 20.0, max_time_s: 30.0, model, ..RunSpec::default() }
+    RunSpec {
+        start_station_m: 10.0,
+        end_station_m: 900.0,
+        initial_speed_mps: 20.0,
+        max_time_s: 30.0,
+        model,
+        ..RunSpec::default()
+    }
 }
 
 #[test]
 fn a_nan_road_height_ends_the_run_with_diverged_at_the_time_it_happened() {
     let v = classes::builtin("suv").expect("class");
-    let road = BrokenRoad { plane: PlaneSurface::default(), from_m: 50.0, wall: false };
+    let road = BrokenRoad {
+        plane: PlaneSurface::default(),
+        from_m: 50.0,
+        wall: false,
+    };
     let mut c = OpenLoop::constant(0.0, &v);
     match run(&v, &road, &mut c, &spec(ModelKind::Full)) {
         Err(SimError::Diverged { t_s, what }) => {
@@ -54,9 +65,14 @@ fn a_nan_road_height_ends_the_run_with_diverged_at_the_time_it_happened() {
 #[test]
 fn a_runaway_state_is_diverged_not_a_panic() {
     let v = classes::builtin("suv").expect("class");
-    let road = BrokenRoad { plane: PlaneSurface::default(), from_m: 50.0, wall: true };
+    let road = BrokenRoad {
+        plane: PlaneSurface::default(),
+        from_m: 50.0,
+        wall: true,
+    };
     let mut c = OpenLoop::constant(0.0, &v);
-    let err = run(&v, &road, &mut c, &spec(ModelKind::Full)).expect_err("a 5 m wall is not drivable");
+    let err =
+        run(&v, &road, &mut c, &spec(ModelKind::Full)).expect_err("a 5 m wall is not drivable");
     match err {
         SimError::Diverged { t_s, what } => assert!(t_s > 1.0 && t_s < 3.0, "t = {t_s} s ({what})"),
         other => panic!("expected Diverged, got {other:?}"),
@@ -67,7 +83,10 @@ fn a_runaway_state_is_diverged_not_a_panic() {
 struct NanDriver;
 impl Controller for NanDriver {
     fn command(&mut self, obs: &Observation, _road: &dyn Surface, _dt_s: f64) -> Command {
-        Command { steer_wheel_rad: if obs.t_s > 1.0 { f64::NAN } else { 0.0 }, ..Command::default() }
+        Command {
+            steer_wheel_rad: if obs.t_s > 1.0 { f64::NAN } else { 0.0 },
+            ..Command::default()
+        }
     }
 }
 
@@ -75,8 +94,12 @@ impl Controller for NanDriver {
 fn a_nan_command_is_diverged_in_both_models() {
     let v = classes::builtin("sedan").expect("class");
     for model in [ModelKind::Full, ModelKind::SingleTrack] {
-        let err = run(&v, &PlaneSurface::default(), &mut NanDriver, &spec(model)).expect_err("NaN command");
-        assert!(matches!(err, SimError::Diverged { t_s, .. } if (t_s - 1.01).abs() < 0.011), "{model:?}: {err}");
+        let err = run(&v, &PlaneSurface::default(), &mut NanDriver, &spec(model))
+            .expect_err("NaN command");
+        assert!(
+            matches!(err, SimError::Diverged { t_s, .. } if (t_s - 1.01).abs() < 0.011),
+            "{model:?}: {err}"
+        );
     }
 }
 
@@ -84,6 +107,12 @@ fn a_nan_command_is_diverged_in_both_models() {
 fn a_step_that_does_not_divide_the_telemetry_period_is_rejected() {
     let v = classes::builtin("sedan").expect("class");
     let mut c = OpenLoop::constant(0.0, &v);
-    let bad = RunSpec { step_s: 0.003, ..spec(ModelKind::Full) };
-    assert!(matches!(run(&v, &PlaneSurface::default(), &mut c, &bad), Err(SimError::InvalidSpec(_))));
+    let bad = RunSpec {
+        step_s: 0.003,
+        ..spec(ModelKind::Full)
+    };
+    assert!(matches!(
+        run(&v, &PlaneSurface::default(), &mut c, &bad),
+        Err(SimError::InvalidSpec(_))
+    ));
 }

@@ -18,29 +18,56 @@ const TOL_CONVERGENCE: f64 = 0.005;
 /// F_RMS of the total lateral tire force (seed 002 eq. 11) and LTR_max after `from_s`.
 fn metrics(t: &Telemetry, from_s: f64) -> (f64, f64) {
     let rows: Vec<usize> = (0..t.len()).filter(|&i| t.t_s[i] >= from_s).collect();
-    let f_rms = (rows.iter().map(|&i| t.total_fy_n(i).powi(2)).sum::<f64>() / rows.len() as f64).sqrt();
+    let f_rms =
+        (rows.iter().map(|&i| t.total_fy_n(i).powi(2)).sum::<f64>() / rows.len() as f64).sqrt();
     let ltr_max = rows.iter().map(|&i| t.ltr[i].abs()).fold(0.0, f64::max);
     (f_rms, ltr_max)
 }
 
 /// A step-steer-like cornering run: ramp to `sw_deg` in 1 s from t = 0.5 s, hold speed.
-fn corner(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64, secs: f64, step: f64, kind: IntegratorKind) -> (Telemetry, f64) {
+#[allow(clippy::too_many_arguments)]
+fn corner(
+    v: &Vehicle,
+    road: &dyn Surface,
+    speed: f64,
+    sw_deg: f64,
+    secs: f64,
+    step: f64,
+    kind: IntegratorKind,
+    fixed_step: bool,
+) -> (Telemetry, f64) {
     let spec = OpenLoopSpec {
-        steer_wheel_deg: Signal::Ramp { start_s: 0.5, start_value: 0.0, rate_per_s: sw_deg, end_value: sw_deg },
+        steer_wheel_deg: Signal::Ramp {
+            start_s: 0.5,
+            start_value: 0.0,
+            rate_per_s: sw_deg,
+            end_value: sw_deg,
+        },
         speed: SpeedInput::Hold,
         kp_per_s: 1.0,
         ki_per_s2: 0.3,
     };
     let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
-    let run = RunSpec { start_station_m: 10.0, initial_speed_mps: speed, step_s: step, max_time_s: secs, ..RunSpec::default() };
-    let opts = SimOptions { integrator: kind, off_road_limit_m: 1e6, ..SimOptions::default() };
+    let run = RunSpec {
+        start_station_m: 10.0,
+        initial_speed_mps: speed,
+        step_s: step,
+        max_time_s: secs,
+        ..RunSpec::default()
+    };
+    let opts = SimOptions {
+        integrator: kind,
+        off_road_limit_m: 1e6,
+        step_reference_speed_mps: if fixed_step { f64::INFINITY } else { 20.0 },
+        ..SimOptions::default()
+    };
     let t0 = std::time::Instant::now();
     let tel = run_with(v, road, &mut c, &run, &opts).expect("stable run");
     (tel, t0.elapsed().as_secs_f64() / secs)
 }
 
 fn table(name: &str, v: &Vehicle, road: &dyn Surface, speed: f64, sw: f64, secs: f64) {
-    let (reference, _) = corner(v, road, speed, sw, secs, 0.001, IntegratorKind::Rk4);
+    let (reference, _) = corner(v, road, speed, sw, secs, 0.001, IntegratorKind::Rk4, true);
     let (f_ref, l_ref) = metrics(&reference, 1.0);
     eprintln!("{name}: reference RK4 1 ms: F_RMS {f_ref:.1} N, LTR_max {l_ref:.4}");
     for (kind, step) in [
@@ -51,7 +78,7 @@ fn table(name: &str, v: &Vehicle, road: &dyn Surface, speed: f64, sw: f64, secs:
         (IntegratorKind::Heun, 0.0025),
         (IntegratorKind::Heun, 0.005),
     ] {
-        let (tel, wall) = corner(v, road, speed, sw, secs, step, kind);
+        let (tel, wall) = corner(v, road, speed, sw, secs, step, kind, true);
         let (f, l) = metrics(&tel, 1.0);
         eprintln!(
             "  {kind:?} {:.1} ms: ΔF_RMS {:+.4} %, ΔLTR_max {:+.4} %, {:.2} ms wall per simulated s ({:.0}× real time)",
@@ -67,33 +94,126 @@ fn table(name: &str, v: &Vehicle, road: &dyn Surface, speed: f64, sw: f64, secs:
 #[test]
 fn accuracy_versus_cost_of_the_integrators_is_measured() {
     let suv = classes::builtin("suv").expect("class");
-    table("suv smooth 25 m/s 40°", &suv, &PlaneSurface::default(), 25.0, 40.0, 4.0);
-    table("suv ISO C 25 m/s 40°", &suv, &RoughPlane::class_c(400.0, 1), 25.0, 40.0, 4.0);
-    table("suv ISO C 50 m/s 10°", &suv, &RoughPlane::class_c(400.0, 1), 50.0, 10.0, 4.0);
+    table(
+        "suv smooth 25 m/s 40°",
+        &suv,
+        &PlaneSurface::default(),
+        25.0,
+        40.0,
+        4.0,
+    );
+    table(
+        "suv ISO C 25 m/s 40°",
+        &suv,
+        &RoughPlane::class_c(400.0, 1),
+        25.0,
+        40.0,
+        4.0,
+    );
+    table(
+        "suv ISO C 50 m/s 10°",
+        &suv,
+        &RoughPlane::class_c(400.0, 1),
+        50.0,
+        10.0,
+        4.0,
+    );
     let hd = classes::builtin("heavy_duty").expect("class");
-    table("heavy_duty ISO C 7 m/s 630°", &hd, &RoughPlane::class_c(400.0, 2), 7.0, 630.0, 6.0);
+    table(
+        "heavy_duty ISO C 7 m/s 630°",
+        &hd,
+        &RoughPlane::class_c(400.0, 2),
+        7.0,
+        630.0,
+        6.0,
+    );
 }
 
 fn halving(v: &Vehicle, road: &dyn Surface, speed: f64, sw: f64, secs: f64) {
     let default_step = RunSpec::default().step_s;
-    let (a, _) = corner(v, road, speed, sw, secs, default_step, IntegratorKind::Rk4);
-    let (b, _) = corner(v, road, speed, sw, secs, default_step / 2.0, IntegratorKind::Rk4);
+    let (a, _) = corner(
+        v,
+        road,
+        speed,
+        sw,
+        secs,
+        default_step,
+        IntegratorKind::Rk4,
+        false,
+    );
+    let (b, _) = corner(
+        v,
+        road,
+        speed,
+        sw,
+        secs,
+        default_step / 2.0,
+        IntegratorKind::Rk4,
+        false,
+    );
     let (fa, la) = metrics(&a, 1.0);
     let (fb, lb) = metrics(&b, 1.0);
     let (df, dl) = ((fa / fb - 1.0).abs(), (la / lb - 1.0).abs());
-    eprintln!("{}: halving {default_step} s: ΔF_RMS {:.4} %, ΔLTR_max {:.4} %", v.id(), df * 100.0, dl * 100.0);
-    assert!(df < TOL_CONVERGENCE, "{}: F_RMS changes by {:.3} %", v.id(), df * 100.0);
-    assert!(dl < TOL_CONVERGENCE, "{}: LTR_max changes by {:.3} %", v.id(), dl * 100.0);
+    eprintln!(
+        "{}: halving {default_step} s: ΔF_RMS {:.4} %, ΔLTR_max {:.4} %",
+        v.id(),
+        df * 100.0,
+        dl * 100.0
+    );
+    assert!(
+        df < TOL_CONVERGENCE,
+        "{}: F_RMS changes by {:.3} %",
+        v.id(),
+        df * 100.0
+    );
+    assert!(
+        dl < TOL_CONVERGENCE,
+        "{}: LTR_max changes by {:.3} %",
+        v.id(),
+        dl * 100.0
+    );
 }
 
 #[test]
 fn halving_the_step_changes_f_rms_and_ltr_max_by_less_than_half_a_percent_smooth() {
-    halving(&classes::builtin("suv").expect("class"), &PlaneSurface::default(), 25.0, 40.0, 4.0);
-    halving(&classes::builtin("truck").expect("class"), &PlaneSurface::default(), 20.0, 60.0, 4.0);
+    halving(
+        &classes::builtin("suv").expect("class"),
+        &PlaneSurface::default(),
+        25.0,
+        40.0,
+        4.0,
+    );
+    halving(
+        &classes::builtin("truck").expect("class"),
+        &PlaneSurface::default(),
+        20.0,
+        60.0,
+        4.0,
+    );
 }
 
 #[test]
 fn halving_the_step_changes_f_rms_and_ltr_max_by_less_than_half_a_percent_on_a_class_c_road() {
-    halving(&classes::builtin("suv").expect("class"), &RoughPlane::class_c(400.0, 1), 25.0, 40.0, 4.0);
-    halving(&classes::builtin("heavy_duty").expect("class"), &RoughPlane::class_c(400.0, 2), 7.0, 630.0, 6.0);
+    // 45 m/s: the default step is subdivided (travel per step ≤ 0.1 m).
+    halving(
+        &classes::builtin("suv").expect("class"),
+        &RoughPlane::class_c(600.0, 3),
+        45.0,
+        10.0,
+        4.0,
+    );
+    halving(
+        &classes::builtin("suv").expect("class"),
+        &RoughPlane::class_c(400.0, 1),
+        25.0,
+        40.0,
+        4.0,
+    );
+    halving(
+        &classes::builtin("heavy_duty").expect("class"),
+        &RoughPlane::class_c(400.0, 2),
+        7.0,
+        630.0,
+        6.0,
+    );
 }

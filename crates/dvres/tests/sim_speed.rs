@@ -13,19 +13,34 @@ use sim_support::RoughPlane;
 /// Gross-regression floor, simulated s per wall s (the targets are 1000 / 200 / 100).
 const MIN_SPEEDUP: f64 = 10.0;
 
-fn speedup(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64) -> f64 {
+fn speedup(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64, mz: bool) -> f64 {
     let secs = 4.0;
     let mut best = f64::INFINITY;
     for _ in 0..3 {
         let spec = OpenLoopSpec {
-            steer_wheel_deg: Signal::Ramp { start_s: 0.5, start_value: 0.0, rate_per_s: sw_deg, end_value: sw_deg },
+            steer_wheel_deg: Signal::Ramp {
+                start_s: 0.5,
+                start_value: 0.0,
+                rate_per_s: sw_deg,
+                end_value: sw_deg,
+            },
             speed: SpeedInput::Hold,
             kp_per_s: 1.0,
             ki_per_s2: 0.3,
         };
         let mut c = OpenLoop::new(spec, v).expect("valid");
-        let run = RunSpec { start_station_m: 10.0, initial_speed_mps: speed, max_time_s: secs, ..RunSpec::default() };
-        let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
+        let run = RunSpec {
+            start_station_m: 10.0,
+            initial_speed_mps: speed,
+            max_time_s: secs,
+            ..RunSpec::default()
+        };
+        let opts = SimOptions {
+            off_road_limit_m: 1e9,
+            spin_heading_deg: 1e9,
+            aligning_moment: mz,
+            ..SimOptions::default()
+        };
         let t0 = std::time::Instant::now();
         run_with(v, road, &mut c, &run, &opts).expect("stable");
         best = best.min(t0.elapsed().as_secs_f64());
@@ -37,10 +52,17 @@ fn speedup(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64) -> f64 {
 fn simulation_speed_is_reported_for_the_benchmark_cases() {
     let suv = classes::builtin("suv").expect("class");
     let heavy = classes::builtin("heavy_duty").expect("class");
-    let a = speedup(&suv, &PlaneSurface::default(), 25.0, 40.0);
-    let b = speedup(&suv, &RoughPlane::class_c(400.0, 1), 25.0, 40.0);
-    let c = speedup(&heavy, &PlaneSurface::default(), 7.0, 630.0);
-    eprintln!("simulated s per wall s: suv smooth {a:.0}×, suv ISO 8608 C {b:.0}×, heavy_duty {c:.0}× (step {} s)", RunSpec::default().step_s);
+    let rough = RoughPlane::class_c(400.0, 1);
+    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+    for mz in [true, false] {
+        a = speedup(&suv, &PlaneSurface::default(), 25.0, 40.0, mz);
+        b = speedup(&suv, &rough, 25.0, 40.0, mz);
+        c = speedup(&heavy, &PlaneSurface::default(), 7.0, 630.0, mz);
+        eprintln!(
+            "simulated s per wall s (step {} s, aligning moments {mz}): suv smooth {a:.0}×, suv ISO 8608 C {b:.0}×, heavy_duty {c:.0}×",
+            RunSpec::default().step_s
+        );
+    }
     for (name, x) in [("suv smooth", a), ("suv class C", b), ("heavy_duty", c)] {
         assert!(x > MIN_SPEEDUP, "{name}: {x:.0}× real time");
     }

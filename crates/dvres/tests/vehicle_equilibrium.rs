@@ -8,9 +8,9 @@
 
 use dvres::road::PlaneSurface;
 use dvres::sim::{Integrator, IntegratorKind};
+use dvres::tire::{CarcassParams, LinearTire};
 use dvres::units::G_MPS2;
 use dvres::vehicle::body::{FullModel, FullWork};
-use dvres::tire::{CarcassParams, LinearTire};
 use dvres::vehicle::{classes, TireSpec, Vehicle};
 
 /// The class `id` with linear tires of the same carcass.
@@ -63,10 +63,17 @@ fn wheel_loads_sum_to_the_weight_and_split_as_statics_on_a_flat_road() {
         let v = class_with_linear_tires(id);
         let (sum, axle) = settle(id, &PlaneSurface::default());
         let w = v.mass_kg() * G_MPS2;
-        assert!((sum / w - 1.0).abs() < TOL_REL, "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N");
+        assert!(
+            (sum / w - 1.0).abs() < TOL_REL,
+            "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N"
+        );
         let l = v.wheelbase_m();
         let front = w * (l - v.cg_from_front_axle_m()) / l;
-        assert!((axle[0] / front - 1.0).abs() < TOL_REL, "{id}: front {:.1} N vs {front:.1} N", axle[0]);
+        assert!(
+            (axle[0] / front - 1.0).abs() < TOL_REL,
+            "{id}: front {:.1} N vs {front:.1} N",
+            axle[0]
+        );
     }
 }
 
@@ -76,13 +83,27 @@ fn multi_axle_loads_match_the_vehicle_static_split() {
         let v = class_with_linear_tires(id);
         let (sum, axle) = settle(id, &PlaneSurface::default());
         let w = v.mass_kg() * G_MPS2;
-        assert!((sum / w - 1.0).abs() < TOL_REL, "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N");
+        assert!(
+            (sum / w - 1.0).abs() < TOL_REL,
+            "{id}: ΣFz = {sum:.1} N vs m·g = {w:.1} N"
+        );
         for (a, (got, want)) in axle.iter().zip(v.static_axle_loads_n()).enumerate() {
-            assert!((got / want - 1.0).abs() < TOL_REL, "{id} axle {}: {got:.1} vs {want:.1} N", a + 1);
+            assert!(
+                (got / want - 1.0).abs() < TOL_REL,
+                "{id} axle {}: {got:.1} vs {want:.1} N",
+                a + 1
+            );
         }
         // Moment balance about the front axle: Σ Fᵢ·xᵢ = W·x_cg.
-        let m: f64 = axle.iter().zip(v.axle_positions_m()).map(|(f, x)| f * x).sum();
-        assert!((m / (w * v.cg_from_front_axle_m()) - 1.0).abs() < TOL_REL, "{id}: moment balance");
+        let m: f64 = axle
+            .iter()
+            .zip(v.axle_positions_m())
+            .map(|(f, x)| f * x)
+            .sum();
+        assert!(
+            (m / (w * v.cg_from_front_axle_m()) - 1.0).abs() < TOL_REL,
+            "{id}: moment balance"
+        );
     }
 }
 
@@ -97,8 +118,12 @@ fn on_a_graded_and_cross_sloped_road_the_loads_sum_to_m_g_cos_grade() {
         let v = class_with_linear_tires(id);
         let (sum, _) = settle(id, &road);
         // The plane's normal makes cos(θ) = 1/√(1 + grade² + cross_slope²) with the vertical.
-        let cos_t = 1.0 / (1.0 + road.grade * road.grade + road.cross_slope * road.cross_slope).sqrt();
+        let cos_t =
+            1.0 / (1.0 + road.grade * road.grade + road.cross_slope * road.cross_slope).sqrt();
         let w = v.mass_kg() * G_MPS2 * cos_t;
-        assert!((sum / w - 1.0).abs() < TOL_REL, "{id}: ΣFz = {sum:.1} N vs m·g·cosθ = {w:.1} N");
+        assert!(
+            (sum / w - 1.0).abs() < TOL_REL,
+            "{id}: ΣFz = {sum:.1} N vs m·g·cosθ = {w:.1} N"
+        );
     }
 }

@@ -20,18 +20,47 @@ const TOL_LTR_REL: f64 = 0.03;
 const TOL_SEED001_REL: f64 = 0.15;
 
 /// Steady circle: ramp to `sw_deg` over 1 s, hold `speed`, run `secs`; last row is steady.
-fn circle(v: &Vehicle, road: &PlaneSurface, speed: f64, sw_deg: f64, secs: f64, model: ModelKind, step: f64) -> Telemetry {
+fn circle(
+    v: &Vehicle,
+    road: &PlaneSurface,
+    speed: f64,
+    sw_deg: f64,
+    secs: f64,
+    model: ModelKind,
+    step: f64,
+) -> Telemetry {
     let spec = OpenLoopSpec {
-        steer_wheel_deg: Signal::Ramp { start_s: 0.5, start_value: 0.0, rate_per_s: sw_deg, end_value: sw_deg },
+        steer_wheel_deg: Signal::Ramp {
+            start_s: 0.5,
+            start_value: 0.0,
+            rate_per_s: sw_deg,
+            end_value: sw_deg,
+        },
         speed: SpeedInput::Hold,
         kp_per_s: 2.0,
         ki_per_s2: 1.0,
     };
     let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
-    let run = RunSpec { initial_speed_mps: speed, max_time_s: secs, model, step_s: step, ..RunSpec::default() };
-    let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
+    let run = RunSpec {
+        initial_speed_mps: speed,
+        max_time_s: secs,
+        model,
+        step_s: step,
+        ..RunSpec::default()
+    };
+    let opts = SimOptions {
+        off_road_limit_m: 1e9,
+        spin_heading_deg: 1e9,
+        ..SimOptions::default()
+    };
     let tel = run_with(v, road, &mut c, &run, &opts).expect("stable run");
-    assert_eq!(tel.termination, Termination::Timeout, "{}: ended {:?}", v.id(), tel.termination);
+    assert_eq!(
+        tel.termination,
+        Termination::Timeout,
+        "{}: ended {:?}",
+        v.id(),
+        tel.termination
+    );
     tel
 }
 
@@ -70,7 +99,15 @@ fn linear_range_understeer_gradient_and_yaw_gain_match_the_bicycle_model() {
     // Bicycle model: δ = l/R + K·a_y with K = m/l·(b/C_f − a/C_r), gain r/δ = v/(l + K·v²).
     let k_bicycle = m / l * (b / cf - a / cr);
     for speed in [15.0, 25.0] {
-        let tel = circle(&v, &PlaneSurface::default(), speed, 20.0, 8.0, ModelKind::Full, 0.0025);
+        let tel = circle(
+            &v,
+            &PlaneSurface::default(),
+            speed,
+            20.0,
+            8.0,
+            ModelKind::Full,
+            0.0025,
+        );
         let n = last(&tel);
         let r = tel.yaw_rate_radps[n];
         let u = tel.speed_mps[n];
@@ -84,8 +121,14 @@ fn linear_range_understeer_gradient_and_yaw_gain_match_the_bicycle_model() {
             "sedan linear tires {speed} m/s: K = {:.5} rad/(m/s²) (bicycle {:.5}), r/δ = {:.4} 1/s (bicycle {:.4})",
             k_meas, k_bicycle, gain, gain_bicycle
         );
-        assert!((k_meas / k_bicycle - 1.0).abs() < TOL_LINEAR_REL, "understeer gradient {k_meas} vs {k_bicycle}");
-        assert!((gain / gain_bicycle - 1.0).abs() < TOL_LINEAR_REL, "yaw gain {gain} vs {gain_bicycle}");
+        assert!(
+            (k_meas / k_bicycle - 1.0).abs() < TOL_LINEAR_REL,
+            "understeer gradient {k_meas} vs {k_bicycle}"
+        );
+        assert!(
+            (gain / gain_bicycle - 1.0).abs() < TOL_LINEAR_REL,
+            "yaw gain {gain} vs {gain_bicycle}"
+        );
     }
 }
 
@@ -99,12 +142,27 @@ fn with_a_very_stiff_suspension_the_steady_ltr_is_two_h_ay_over_t_g() {
     }
     with_linear_tires(&mut p, &base, 60_000.0, 200.0);
     let v = Vehicle::from_params(p, None).expect("valid");
-    let tel = circle(&v, &PlaneSurface::default(), 20.0, 30.0, 6.0, ModelKind::Full, 0.0005);
+    let tel = circle(
+        &v,
+        &PlaneSurface::default(),
+        20.0,
+        30.0,
+        6.0,
+        ModelKind::Full,
+        0.0005,
+    );
     let n = last(&tel);
     let ay = tel.speed_mps[n] * tel.yaw_rate_radps[n];
     let expected = 2.0 * v.cg_height_m() * ay / (v.track_m(0) * G_MPS2);
-    eprintln!("stiff sedan: a_y {ay:.3} m/s², LTR {:.4}, 2·h·a_y/(T·g) = {expected:.4}, roll {:.3}°", tel.ltr[n], tel.roll_deg[n]);
-    assert!((tel.ltr[n] / expected - 1.0).abs() < TOL_LTR_REL, "LTR {} vs {expected}", tel.ltr[n]);
+    eprintln!(
+        "stiff sedan: a_y {ay:.3} m/s², LTR {:.4}, 2·h·a_y/(T·g) = {expected:.4}, roll {:.3}°",
+        tel.ltr[n], tel.roll_deg[n]
+    );
+    assert!(
+        (tel.ltr[n] / expected - 1.0).abs() < TOL_LTR_REL,
+        "LTR {} vs {expected}",
+        tel.ltr[n]
+    );
 }
 
 #[test]
@@ -119,12 +177,26 @@ fn roll_gradients_of_the_classes_are_reported_and_plausible() {
     ];
     for (id, speed, sw, (lo, hi)) in cases {
         let v = classes::builtin(id).expect("class");
-        let tel = circle(&v, &PlaneSurface::default(), speed, sw, 8.0, ModelKind::Full, 0.0025);
+        let tel = circle(
+            &v,
+            &PlaneSurface::default(),
+            speed,
+            sw,
+            8.0,
+            ModelKind::Full,
+            0.0025,
+        );
         let n = last(&tel);
         let ay_g = tel.speed_mps[n] * tel.yaw_rate_radps[n] / G_MPS2;
         let gradient = tel.roll_deg[n] / ay_g;
-        eprintln!("{id}: roll gradient {gradient:.2} deg/g (a_y {:.3} g, roll {:.2}°, LTR {:.3})", ay_g, tel.roll_deg[n], tel.ltr[n]);
-        assert!(gradient > lo && gradient < hi, "{id}: roll gradient {gradient:.2} deg/g outside {lo}–{hi}");
+        eprintln!(
+            "{id}: roll gradient {gradient:.2} deg/g (a_y {:.3} g, roll {:.2}°, LTR {:.3})",
+            ay_g, tel.roll_deg[n], tel.ltr[n]
+        );
+        assert!(
+            gradient > lo && gradient < hi,
+            "{id}: roll gradient {gradient:.2} deg/g outside {lo}–{hi}"
+        );
     }
 }
 
@@ -148,10 +220,21 @@ fn s90(tire: AxleTireKind) -> Vehicle {
 
 #[test]
 fn seed_001_single_track_circles_are_about_80_m_and_17_or_20_m() {
-    let road = PlaneSurface { friction: 1.2, ..PlaneSurface::default() };
+    let road = PlaneSurface {
+        friction: 1.2,
+        ..PlaneSurface::default()
+    };
     let speed = kmh_to_mps(50.0);
     let radius = |tire, sw: f64| {
-        let tel = circle(&s90(tire), &road, speed, sw, 12.0, ModelKind::SingleTrack, 0.0025);
+        let tel = circle(
+            &s90(tire),
+            &road,
+            speed,
+            sw,
+            12.0,
+            ModelKind::SingleTrack,
+            0.0025,
+        );
         let n = last(&tel);
         tel.speed_mps[n] / tel.yaw_rate_radps[n]
     };
@@ -162,7 +245,10 @@ fn seed_001_single_track_circles_are_about_80_m_and_17_or_20_m() {
     eprintln!("seed 001 at 50 km/h: δ_sw 40° → {lin40:.1} m linear, {brush40:.1} m brush; 180° → {lin180:.1} m linear, {brush180:.1} m brush");
     assert!((lin40 / 80.0 - 1.0).abs() < TOL_SEED001_REL);
     assert!((brush40 / 80.0 - 1.0).abs() < TOL_SEED001_REL);
-    assert!((brush40 / lin40 - 1.0).abs() < 0.02, "40°: no significant difference (seed 001)");
+    assert!(
+        (brush40 / lin40 - 1.0).abs() < 0.02,
+        "40°: no significant difference (seed 001)"
+    );
     assert!((lin180 / 17.0 - 1.0).abs() < TOL_SEED001_REL);
     assert!((brush180 / 20.0 - 1.0).abs() < TOL_SEED001_REL);
     assert!(brush180 > lin180, "the brush circle is the larger");
@@ -174,14 +260,27 @@ fn heavy_duty_runs_the_seed_003_cornering_case_stably_near_table_5() {
     // Seed 003 table 5 at 630°: LTR 0.46 at 7 m/s, 0.80 at 9 m/s.
     for (speed, table5) in [(7.0, 0.46), (9.0, 0.80)] {
         let spec = OpenLoopSpec {
-            steer_wheel_deg: Signal::Ramp { start_s: 1.0, start_value: 0.0, rate_per_s: 210.0, end_value: 630.0 },
+            steer_wheel_deg: Signal::Ramp {
+                start_s: 1.0,
+                start_value: 0.0,
+                rate_per_s: 210.0,
+                end_value: 630.0,
+            },
             speed: SpeedInput::Hold,
             kp_per_s: 2.0,
             ki_per_s2: 1.0,
         };
         let mut c = OpenLoop::new(spec, &v).expect("valid");
-        let run = RunSpec { initial_speed_mps: speed, max_time_s: 12.0, ..RunSpec::default() };
-        let opts = SimOptions { off_road_limit_m: 1e9, spin_heading_deg: 1e9, ..SimOptions::default() };
+        let run = RunSpec {
+            initial_speed_mps: speed,
+            max_time_s: 12.0,
+            ..RunSpec::default()
+        };
+        let opts = SimOptions {
+            off_road_limit_m: 1e9,
+            spin_heading_deg: 1e9,
+            ..SimOptions::default()
+        };
         let tel = run_with(&v, &PlaneSurface::default(), &mut c, &run, &opts).expect("stable run");
         assert_eq!(tel.termination, Termination::Timeout);
         let n = last(&tel);
@@ -192,6 +291,10 @@ fn heavy_duty_runs_the_seed_003_cornering_case_stably_near_table_5() {
             tel.ay_mps2[n],
             tel.roll_deg[n]
         );
-        assert!((tel.ltr[n] - table5).abs() < 0.06, "LTR {} vs table 5 {table5}", tel.ltr[n]);
+        assert!(
+            (tel.ltr[n] - table5).abs() < 0.06,
+            "LTR {} vs table 5 {table5}",
+            tel.ltr[n]
+        );
     }
 }

@@ -261,6 +261,7 @@ pub(crate) mod tests {
                 outcome,
             },
             friction_demand_mean: demand,
+            at_friction_limit: util >= 0.98,
             rows: 100,
             termination: Termination::EndReached,
         }

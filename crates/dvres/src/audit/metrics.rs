@@ -46,6 +46,9 @@ pub struct RunEvaluation {
     /// Mean friction demand ΣFy/ΣFz over the arc (module docs); over the window when the
     /// curve has no arc rows.
     pub friction_demand_mean: f64,
+    /// True when a tire or an axle reached its friction limit (the `slight_side_slip` test
+    /// of the module docs), whatever the worse outcome that followed.
+    pub at_friction_limit: bool,
     /// Rows in the window.
     pub rows: usize,
     /// How the run ended.
@@ -216,6 +219,7 @@ pub fn evaluate_run(
             outcome,
         },
         friction_demand_mean,
+        at_friction_limit: tire_slip || axle_slip,
         rows: rows.len(),
         termination: tel.termination,
     }

@@ -44,9 +44,12 @@ pub struct Recommendation {
     pub searches: [LimitSearch; 5],
 }
 
+/// Side slip: a tire or axle at its friction limit, or worse than leaving the lane (spin,
+/// rollover). A lane departure without a tire at its limit is a tracking failure, counted
+/// by the lane-departure criterion only.
 fn slip_verdict(ev: &RunEvaluation) -> Verdict {
     Verdict {
-        fails: ev.metrics.outcome >= Outcome::SlightSideSlip,
+        fails: ev.at_friction_limit || ev.metrics.outcome >= Outcome::LossOfControl,
         margin: ev.metrics.friction_utilisation_max - SLIP_UTILISATION,
     }
 }
@@ -66,7 +69,7 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
     let comfort_guess = point_mass_comfort_speed_kmh(r, e).unwrap_or(b.max_kmh);
     let comfort_verdict = |v: f64, ev: &RunEvaluation| {
         let margin = ev.friction_demand_mean - aashto_side_friction(v);
-        Verdict { fails: margin > 0.0 || ev.metrics.outcome >= Outcome::SlightSideSlip, margin }
+        Verdict { fails: margin > 0.0 || slip_verdict(ev).fails, margin }
     };
     let comfort = find_limit(cache, &comfort_verdict, comfort_guess, b)?;
 

@@ -97,6 +97,7 @@ fn diverged_evaluation(speed_kmh: f64, axles: usize) -> RunEvaluation {
             outcome: Outcome::LossOfControl,
         },
         friction_demand_mean: f64::INFINITY,
+        at_friction_limit: true,
         rows: 0,
         termination: sim::Termination::Spin,
     }

@@ -93,8 +93,9 @@ pub struct PreviewParams {
     pub integral_time_s: f64,
     /// Lead of the curvature feed-forward, s (covers the actuator lag). Default 0.15.
     pub feedforward_lead_s: f64,
-    /// Time constant with which the driver re-learns its car's understeer gradient from
-    /// what it feels (applied steering vs. path curvature r/v while cornering), s.
+    /// Time constant with which the driver re-learns its car's steering response (road-wheel
+    /// angle per path curvature: wheelbase and understeer) from what it feels, applied
+    /// steering vs. path curvature r/v while cornering, s.
     /// Default 0.5; 0 keeps the gradient it was given.
     pub understeer_learning_s: f64,
 }
@@ -155,16 +156,20 @@ impl Default for ActuatorParams {
 pub struct PreviewSteering {
     params: PreviewParams,
     integral_m_s: f64,
-    /// Learned understeer gradient, rad/(m/s²); `None` until the first command.
-    understeer_hat: Option<f64>,
+    /// Learned road-wheel angle per path curvature, m; `None` until the first command.
+    gain_hat_m: Option<f64>,
 }
 
 /// Largest understeer gradient the driver will believe, rad/(m/s²).
 const MAX_LEARNED_UNDERSTEER: f64 = 0.05;
 /// Path curvature above which the driver learns its understeer, 1/m (R 2 km).
 const LEARN_MIN_CURVATURE_PER_M: f64 = 5e-4;
-/// Lateral acceleration above which the driver learns its understeer, m/s².
-const LEARN_MIN_AY_MPS2: f64 = 0.5;
+/// Speed below which the driver does not learn (creeping: r/v is noise), m/s.
+const LEARN_MIN_SPEED_MPS: f64 = 2.0;
+/// Lower end of the learned steering gain, wheelbases.
+const LEARN_GAIN_BAND_LOW: f64 = 0.3;
+/// Upper end of the learned steering gain, wheelbases (plus K_us·v²).
+const LEARN_GAIN_BAND_HIGH: f64 = 3.0;
 
 /// Largest path-curvature correction of the offset integral, 1/m (R 200 m): enough for the
 /// understeer of a loaded truck, not enough to wind up into a swerve.
@@ -188,7 +193,7 @@ pub fn road_wheel_angle_rad(curvature_per_m: f64, speed_mps: f64, vehicle: &Driv
 impl PreviewSteering {
     /// A preview follower with these parameters.
     pub fn new(params: PreviewParams) -> Self {
-        Self { params, integral_m_s: 0.0, understeer_hat: None }
+        Self { params, integral_m_s: 0.0, gain_hat_m: None }
     }
 
     /// The parameters.
@@ -237,31 +242,33 @@ impl PreviewSteering {
             0.0
         };
         let kappa_cmd = kappa_ff - k_p * (y_p + integral_m);
-        let k_hat = self.learn_understeer(obs, vehicle, dt_s);
-        let learned = DriverVehicle { understeer_gradient_rad_per_mps2: k_hat, ..*vehicle };
-        road_wheel_angle_rad(kappa_cmd, v, &learned)
+        let gain_m = self.learn_steering_gain(obs, vehicle, dt_s);
+        kappa_cmd * gain_m
     }
 
-    /// The understeer gradient the driver currently assumes, rad/(m/s²): while cornering it
-    /// relaxes toward δ/κ_v − l over v², the steady-state single-track relation read
-    /// backwards from the applied road-wheel angle δ and the felt path curvature κ_v = r/v.
-    fn learn_understeer(&mut self, obs: &Observation, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
-        let k = *self.understeer_hat.get_or_insert(vehicle.understeer_gradient_rad_per_mps2);
-        let tau = self.params.understeer_learning_s;
+    /// The road-wheel angle per unit path curvature the driver currently assumes, m: it
+    /// starts from the steady-state single-track value l + K_us·v² and, while cornering,
+    /// relaxes toward what the driver feels, δ / κ_v, the applied road-wheel angle over the
+    /// path curvature r/v. This learns the understeer at speed and the effective wheelbase
+    /// of multi-axle steering at low speed alike.
+    fn learn_steering_gain(&mut self, obs: &Observation, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
+        let nominal = road_wheel_angle_rad(1.0, v, vehicle);
+        let g = *self.gain_hat_m.get_or_insert(nominal);
+        let tau = self.params.understeer_learning_s;
         let kappa_v = obs.yaw_rate_radps / v;
-        if tau <= 0.0 || kappa_v.abs() < LEARN_MIN_CURVATURE_PER_M || obs.ay_mps2.abs() < LEARN_MIN_AY_MPS2 {
-            return k;
+        if tau <= 0.0 || kappa_v.abs() < LEARN_MIN_CURVATURE_PER_M || v < LEARN_MIN_SPEED_MPS {
+            return g;
         }
         let delta = obs.steer_wheel_rad / vehicle.steering_ratio;
-        let measured = (delta / kappa_v - vehicle.wheelbase_m) / (v * v);
-        // A plausible band: from neutral-minus (oversteer to half the critical speed) up to
-        // a heavily understeering truck.
-        let lo = -0.5 * vehicle.wheelbase_m / (v * v);
-        let measured = measured.clamp(lo, MAX_LEARNED_UNDERSTEER);
-        let k = k + (measured - k) * (dt_s / (tau + dt_s));
-        self.understeer_hat = Some(k);
-        k
+        // A plausible band around the nominal gain: a third of the wheelbase (multi-axle
+        // steering) up to three wheelbases plus a heavily understeering truck's K_us·v².
+        let lo = LEARN_GAIN_BAND_LOW * vehicle.wheelbase_m;
+        let hi = LEARN_GAIN_BAND_HIGH * vehicle.wheelbase_m + MAX_LEARNED_UNDERSTEER * v * v;
+        let measured = (delta / kappa_v).clamp(lo, hi);
+        let g = g + (measured - g) * (dt_s / (tau + dt_s));
+        self.gain_hat_m = Some(g);
+        g
     }
 }
 

@@ -55,6 +55,9 @@ pub struct Road {
     start_m: f64,
     end_m: f64,
     ds_m: f64,
+    inv_ds_m: f64,
+    /// Interleaved `[x, y, cos h, sin h, κ]` per node: one cache line pair per projection step.
+    nodes: Vec<[f64; 5]>,
     x: Vec<f64>,
     y: Vec<f64>,
     cos_h: Vec<f64>,
@@ -128,18 +131,26 @@ impl Road {
             let dh = 0.5 * ds_m * (kappa[i - 1] + kappa[i]);
             heading[i] = heading[i - 1] + dh;
             let half = 0.5 * dh;
-            let sinc = if half.abs() < 1e-8 { 1.0 - half * half / 6.0 } else { half.sin() / half };
+            let sinc = if half.abs() < 1e-8 {
+                1.0 - half * half / 6.0
+            } else {
+                half.sin() / half
+            };
             let mid = heading[i - 1] + half;
             x[i] = x[i - 1] + ds_m * mid.cos() * sinc;
             y[i] = y[i - 1] + ds_m * mid.sin() * sinc;
             z[i] = z[i - 1] + 0.5 * ds_m * (grade[i - 1] + grade[i]);
         }
-        let cos_h = heading.iter().map(|h| h.cos()).collect();
-        let sin_h = heading.iter().map(|h| h.sin()).collect();
+        let cos_h: Vec<f64> = heading.iter().map(|h| h.cos()).collect();
+        let sin_h: Vec<f64> = heading.iter().map(|h| h.sin()).collect();
+        let nodes = (0..n)
+            .map(|i| [x[i], y[i], cos_h[i], sin_h[i], kappa[i]])
+            .collect();
         let (profile, roughness_description) = match &spec.profile {
-            ProfileInput::Measured(p) => {
-                (Some(TrackProfile::from_measured(p)), format!("measured profile ({})", p.source))
-            }
+            ProfileInput::Measured(p) => (
+                Some(TrackProfile::from_measured(p)),
+                format!("measured profile ({})", p.source),
+            ),
             ProfileInput::Iso8608 { class, seed } => (
                 Some(TrackProfile::generated(*class, *seed, start_m, length)),
                 format!("ISO 8608 {}, seed {seed}", class.letter()),
@@ -153,6 +164,8 @@ impl Road {
             start_m,
             end_m,
             ds_m,
+            inv_ds_m: 1.0 / ds_m,
+            nodes,
             x,
             y,
             cos_h,
@@ -176,7 +189,9 @@ impl Road {
     }
 
     fn compute_iri_segments(&self) -> Vec<IriSegment> {
-        let Some(p) = &self.profile else { return Vec::new() };
+        let Some(p) = &self.profile else {
+            return Vec::new();
+        };
         let from = self.start_m.max(p.start_m());
         let to = self.end_m.min(p.end_m());
         if to <= from {
@@ -281,10 +296,18 @@ impl Road {
     pub fn line_string(&self, step_m: f64) -> LineString<f64> {
         let every = ((step_m / self.ds_m).round() as usize).max(1);
         let n = self.x.len();
-        let mut coords: Vec<Coord<f64>> =
-            (0..n).step_by(every).map(|i| Coord { x: self.x[i], y: self.y[i] }).collect();
+        let mut coords: Vec<Coord<f64>> = (0..n)
+            .step_by(every)
+            .map(|i| Coord {
+                x: self.x[i],
+                y: self.y[i],
+            })
+            .collect();
         if (n - 1) % every != 0 {
-            coords.push(Coord { x: self.x[n - 1], y: self.y[n - 1] });
+            coords.push(Coord {
+                x: self.x[n - 1],
+                y: self.y[n - 1],
+            });
         }
         LineString::new(coords)
     }
@@ -292,7 +315,7 @@ impl Road {
     /// Grid index and fraction for an in-range station.
     #[inline]
     fn locate(&self, s_m: f64) -> (usize, f64) {
-        let u = (s_m - self.start_m) / self.ds_m;
+        let u = (s_m - self.start_m) * self.inv_ds_m;
         let last = self.kappa.len() - 2;
         let i = (u.max(0.0) as usize).min(last);
         (i, u - i as f64)
@@ -314,32 +337,39 @@ impl Road {
         }
         let (i, t) = self.locate(s_m);
         let h = self.ds_m;
+        let [x0, y0, c0, s0, k0] = self.nodes[i];
+        let [x1, y1, c1, s1, k1] = self.nodes[i + 1];
         let t2 = t * t;
         let t3 = t2 * t;
         let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
         let h10 = t3 - 2.0 * t2 + t;
         let h01 = -2.0 * t3 + 3.0 * t2;
         let h11 = t3 - t2;
-        let x = h00 * self.x[i] + h10 * h * self.cos_h[i] + h01 * self.x[i + 1] + h11 * h * self.cos_h[i + 1];
-        let y = h00 * self.y[i] + h10 * h * self.sin_h[i] + h01 * self.y[i + 1] + h11 * h * self.sin_h[i + 1];
+        let x = h00 * x0 + h10 * h * c0 + h01 * x1 + h11 * h * c1;
+        let y = h00 * y0 + h10 * h * s0 + h01 * y1 + h11 * h * s1;
         // Tangent = derivative of the Hermite position, so the projection is exactly
         // orthogonal to the curve it measures distance to.
-        let d00 = (6.0 * t2 - 6.0 * t) / h;
+        let d00 = (6.0 * t2 - 6.0 * t) * self.inv_ds_m;
         let d10 = 3.0 * t2 - 4.0 * t + 1.0;
-        let d01 = -d00;
         let d11 = 3.0 * t2 - 2.0 * t;
-        let tx = d00 * self.x[i] + d10 * self.cos_h[i] + d01 * self.x[i + 1] + d11 * self.cos_h[i + 1];
-        let ty = d00 * self.y[i] + d10 * self.sin_h[i] + d01 * self.y[i + 1] + d11 * self.sin_h[i + 1];
+        let tx = d00 * (x0 - x1) + d10 * c0 + d11 * c1;
+        let ty = d00 * (y0 - y1) + d10 * s0 + d11 * s1;
         let inv = 1.0 / (tx * tx + ty * ty).sqrt();
-        let kappa = self.kappa[i] + t * (self.kappa[i + 1] - self.kappa[i]);
-        Frame { x, y, tx: tx * inv, ty: ty * inv, kappa }
+        let kappa = k0 + t * (k1 - k0);
+        Frame {
+            x,
+            y,
+            tx: tx * inv,
+            ty: ty * inv,
+            kappa,
+        }
     }
 
     /// Newton projection of (x, y) on the reference line from `s0`: `(s, d, converged)`.
     #[inline]
     fn newton(&self, x: f64, y: f64, s0: f64) -> (f64, f64, bool) {
         const MAX_ITER: usize = 8;
-        const TOL_M: f64 = 1e-7;
+        const TOL_M: f64 = 1e-5;
         let mut s = s0;
         let mut d = 0.0;
         for _ in 0..MAX_ITER {
@@ -390,14 +420,24 @@ impl Road {
         const MAX_NEWTON_TRAVEL_M: f64 = 50.0;
         // A local scan's best point farther than this triggers a scan of the whole road.
         const LOCAL_SCAN_ACCEPT_M: f64 = 25.0;
-        let hint = if station_hint_m.is_finite() { station_hint_m } else { self.start_m };
+        let hint = if station_hint_m.is_finite() {
+            station_hint_m
+        } else {
+            self.start_m
+        };
         let (s, d, ok) = self.newton(x_m, y_m, hint);
         if ok && d.abs() < MAX_GOOD_OFFSET_M && (s - hint).abs() < MAX_NEWTON_TRAVEL_M {
             return (s, d);
         }
         let lo = self.start_m - 200.0;
         let hi = self.end_m + 200.0;
-        let (mut s_best, mut d2) = self.scan(x_m, y_m, (hint - 100.0).max(lo), (hint + 100.0).min(hi), 1.0);
+        let (mut s_best, mut d2) = self.scan(
+            x_m,
+            y_m,
+            (hint - 100.0).max(lo),
+            (hint + 100.0).min(hi),
+            1.0,
+        );
         if d2 > LOCAL_SCAN_ACCEPT_M * LOCAL_SCAN_ACCEPT_M {
             (s_best, d2) = self.scan(x_m, y_m, lo, hi, 5.0);
             let (s_fine, d2_fine) = self.scan(x_m, y_m, s_best - 5.0, s_best + 5.0, 0.25);
@@ -434,7 +474,11 @@ impl Surface for Road {
         if !(station_m >= self.start_m && station_m <= self.end_m) {
             let i = if station_m > self.end_m { n - 1 } else { 0 };
             let s_node = self.start_m + i as f64 * self.ds_m;
-            let ds = if station_m.is_finite() { station_m - s_node } else { 0.0 };
+            let ds = if station_m.is_finite() {
+                station_m - s_node
+            } else {
+                0.0
+            };
             return CenterlinePoint {
                 station_m: s_node + ds,
                 x_m: self.x[i] + ds * self.cos_h[i],

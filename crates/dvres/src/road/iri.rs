@@ -79,38 +79,51 @@ pub fn transition(dx_m: f64) -> (Matrix4<f64>, Vector4<f64>) {
     (st, pr)
 }
 
-/// IRI of one track, m/km, from elevations `profile_m` (m) at spacing `dx_m`. `None` when
-/// the profile is shorter than the 11 m initialisation plus the moving-average base.
-pub fn iri_m_per_km(profile_m: &[f64], dx_m: f64) -> Option<f64> {
-    if !(dx_m > 0.0) {
-        return None;
+/// The rectified suspension slope `|z_s' − z_u'|` after each step of the E1926 filter run
+/// continuously over the whole profile (step i uses the slope from `Y_i` to `Y_{i+k}`).
+/// Empty when the profile is shorter than the 11 m initialisation plus the base length.
+pub fn rectified_slope(profile_m: &[f64], dx_m: f64) -> Vec<f64> {
+    if dx_m.is_nan() || dx_m <= 0.0 {
+        return Vec::new();
     }
     let k = ((BASE_LENGTH_M / dx_m).round() as usize).max(1);
     let i11 = ((INIT_LENGTH_M / dx_m).round() as usize).max(1);
     if profile_m.len() <= i11.max(k) + 1 {
-        return None;
+        return Vec::new();
     }
     let (st, pr) = transition(dx_m);
     let init = (profile_m[i11] - profile_m[0]) / (i11 as f64 * dx_m);
     let mut z = Vector4::new(init, 0.0, init, 0.0);
-    let mut rs = 0.0;
-    let n = profile_m.len() - k;
-    for i in 0..n {
-        let slope = (profile_m[i + k] - profile_m[i]) / (k as f64 * dx_m);
-        z = st * z + pr * slope;
-        rs += (z[0] - z[2]).abs();
-    }
-    Some(1000.0 * rs / n as f64)
+    (0..profile_m.len() - k)
+        .map(|i| {
+            let slope = (profile_m[i + k] - profile_m[i]) / (k as f64 * dx_m);
+            z = st * z + pr * slope;
+            (z[0] - z[2]).abs()
+        })
+        .collect()
 }
 
-/// IRI per consecutive segment of `segment_m` (the last, shorter one included when it is at
-/// least half a segment), m/km, each run on its own samples.
+/// IRI of one track, m/km, from elevations `profile_m` (m) at spacing `dx_m`. `None` when
+/// the profile is shorter than the 11 m initialisation plus the moving-average base.
+pub fn iri_m_per_km(profile_m: &[f64], dx_m: f64) -> Option<f64> {
+    let rs = rectified_slope(profile_m, dx_m);
+    if rs.is_empty() {
+        None
+    } else {
+        Some(1000.0 * rs.iter().sum::<f64>() / rs.len() as f64)
+    }
+}
+
+/// IRI per consecutive segment of `segment_m`, m/km: the filter runs continuously over the
+/// whole profile (as E1926 reports intervals: no restart transient per segment) and the
+/// rectified slope is averaged per segment; a last, shorter segment is kept when it is at
+/// least half a segment long.
 pub fn iri_segments_m_per_km(profile_m: &[f64], dx_m: f64, segment_m: f64) -> Vec<f64> {
     let per = ((segment_m / dx_m).round() as usize).max(2);
-    profile_m
+    rectified_slope(profile_m, dx_m)
         .chunks(per)
         .filter(|c| c.len() * 2 >= per)
-        .filter_map(|c| iri_m_per_km(c, dx_m))
+        .map(|c| 1000.0 * c.iter().sum::<f64>() / c.len() as f64)
         .collect()
 }
 
@@ -127,7 +140,10 @@ pub fn sinusoid_iri_m_per_km(amplitude_m: f64, wavelength_m: f64, dx_m: f64) -> 
     let ac: M4<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
     let bc: V4<Complex<f64>> = b.map(|v| Complex::new(v, 0.0));
     let m = M4::<Complex<f64>>::identity() * jw - ac;
-    let h = m.try_inverse().map(|inv| inv * bc).unwrap_or_else(V4::zeros);
+    let h = m
+        .try_inverse()
+        .map(|inv| inv * bc)
+        .unwrap_or_else(V4::zeros);
     let gain = (h[0] - h[2]).norm();
     let k = ((BASE_LENGTH_M / dx_m).round()).max(1.0);
     let sinc = |x: f64| if x.abs() < 1e-12 { 1.0 } else { x.sin() / x };

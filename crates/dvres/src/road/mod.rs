@@ -64,14 +64,23 @@ pub fn detect_format(bytes: &[u8], content_type: Option<&str>) -> Result<RoadFor
             RoadFormat::Csv
         }
     };
-    let Some(ct) = content_type else { return Ok(sniff()) };
-    let essence = ct.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+    let Some(ct) = content_type else {
+        return Ok(sniff());
+    };
+    let essence = ct
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
     match essence.as_str() {
         "application/json" => Ok(RoadFormat::NativeJson),
         "text/csv" | "application/csv" => Ok(RoadFormat::Csv),
         "" | "text/plain" | "application/octet-stream" => Ok(sniff()),
         _ if essence.ends_with("+json") => Ok(RoadFormat::NativeJson),
-        _ => Err(RoadError::UnsupportedFormat { content_type: ct.to_string() }),
+        _ => Err(RoadError::UnsupportedFormat {
+            content_type: ct.to_string(),
+        }),
     }
 }
 
@@ -93,7 +102,11 @@ pub fn import_with(
         RoadFormat::Csv => formats::csv::parse(bytes)?,
     };
     let road = Road::build(&spec, segment)?;
-    Ok(Imported { road, warnings, format })
+    Ok(Imported {
+        road,
+        warnings,
+        format,
+    })
 }
 
 /// Parses a road file into its validated [`RoadSpec`] without building the road.

@@ -237,7 +237,8 @@ impl Interpolant {
                 let lo = me.windows[k + 1].first;
                 let hi = me.windows[k].last;
                 let margin = (hi - lo + 1) / 4;
-                me.blends_m.push((stations_m[lo + margin], stations_m[hi - margin]));
+                me.blends_m
+                    .push((stations_m[lo + margin], stations_m[hi - margin]));
             }
         }
         Ok(me)
@@ -295,7 +296,10 @@ impl Interpolant {
     fn neighbour_range(&self, j: usize) -> (f64, f64) {
         let ys = &self.values;
         let w = &ys[j.saturating_sub(1)..=(j + 2).min(ys.len() - 1)];
-        w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)))
+        w.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            })
     }
 
     fn locally_monotone(&self, j: usize) -> bool {
@@ -308,7 +312,9 @@ impl Interpolant {
 
     /// Values on the uniform grid `start_m + i·step_m`, i = 0 … count−1.
     pub fn sample_grid(&self, start_m: f64, step_m: f64, count: usize) -> Vec<f64> {
-        (0..count).map(|i| self.value_at(start_m + i as f64 * step_m)).collect()
+        (0..count)
+            .map(|i| self.value_at(start_m + i as f64 * step_m))
+            .collect()
     }
 
     /// The method in use (MQ falls back to linear for fewer than three samples).

@@ -17,6 +17,7 @@ use super::spec::MeasuredProfile;
 pub struct TrackProfile {
     start_m: f64,
     spacing_m: f64,
+    inv_spacing_m: f64,
     left_m: Vec<f32>,
     right_m: Vec<f32>,
 }
@@ -27,7 +28,12 @@ fn detrend_m(values_mm: &[f64]) -> Vec<f32> {
     let mean = values_mm.iter().sum::<f64>() / n;
     let suu: f64 = (0..values_mm.len()).map(|i| (i as f64 - um).powi(2)).sum();
     let slope = if suu > 0.0 {
-        values_mm.iter().enumerate().map(|(i, z)| (i as f64 - um) * (z - mean)).sum::<f64>() / suu
+        values_mm
+            .iter()
+            .enumerate()
+            .map(|(i, z)| (i as f64 - um) * (z - mean))
+            .sum::<f64>()
+            / suu
     } else {
         0.0
     };
@@ -44,6 +50,7 @@ impl TrackProfile {
         Self {
             start_m: p.start_station_m,
             spacing_m: p.spacing_m,
+            inv_spacing_m: 1.0 / p.spacing_m,
             left_m: detrend_m(&p.left_mm),
             right_m: detrend_m(&p.right_mm),
         }
@@ -57,6 +64,7 @@ impl TrackProfile {
         Self {
             start_m: start_m - MARGIN_M,
             spacing_m: GENERATED_SPACING_M,
+            inv_spacing_m: 1.0 / GENERATED_SPACING_M,
             left_m: l.into_iter().map(|v| v as f32).collect(),
             right_m: r.into_iter().map(|v| v as f32).collect(),
         }
@@ -81,13 +89,17 @@ impl TrackProfile {
     #[inline]
     pub fn height_m(&self, station_m: f64, left: bool) -> f64 {
         let track = if left { &self.left_m } else { &self.right_m };
-        let u = (station_m - self.start_m) / self.spacing_m;
-        if !(u >= 0.0) || track.len() < 2 {
+        let u = (station_m - self.start_m) * self.inv_spacing_m;
+        if u.is_nan() || u < 0.0 || track.len() < 2 {
             return 0.0;
         }
         let i = u as usize;
         if i >= track.len() - 1 {
-            return if i == track.len() - 1 && u == i as f64 { track[i] as f64 } else { 0.0 };
+            return if i == track.len() - 1 && u == i as f64 {
+                track[i] as f64
+            } else {
+                0.0
+            };
         }
         let t = u - i as f64;
         let a = track[i] as f64;

@@ -85,7 +85,11 @@ impl RoughnessClass {
     /// The class whose band `[8, 32)·10⁻⁶·4^k` m³ holds `gd_n0_m3` (A below 32·10⁻⁶, H above).
     pub fn from_gd_n0_m3(gd_n0_m3: f64) -> Self {
         let k = (gd_n0_m3 / 8e-6).log(4.0).floor();
-        let k = if k.is_finite() { k.clamp(0.0, 7.0) as usize } else { 0 };
+        let k = if k.is_finite() {
+            k.clamp(0.0, 7.0) as usize
+        } else {
+            0
+        };
         CLASSES[k]
     }
 
@@ -154,8 +158,7 @@ pub fn x_bessel_k1(x: f64) -> f64 {
         let i1_over_x = 0.5
             + t2 * (0.87890594
                 + t2 * (0.51498869
-                    + t2 * (0.15084934
-                        + t2 * (0.02658733 + t2 * (0.00301532 + t2 * 0.00032411)))));
+                    + t2 * (0.15084934 + t2 * (0.02658733 + t2 * (0.00301532 + t2 * 0.00032411)))));
         let i1 = x * i1_over_x;
         let y = x * x / 4.0;
         let poly = 1.0
@@ -169,8 +172,7 @@ pub fn x_bessel_k1(x: f64) -> f64 {
         let poly = 1.25331414
             + y * (0.23498619
                 + y * (-0.03655620
-                    + y * (0.01504268
-                        + y * (-0.00780353 + y * (0.00325614 + y * (-0.00068245))))));
+                    + y * (0.01504268 + y * (-0.00780353 + y * (0.00325614 + y * (-0.00068245))))));
         x.sqrt() * (-x).exp() * poly
     }
 }
@@ -245,7 +247,12 @@ pub fn welch_psd(profile_m: &[f64], spacing_m: f64, segment_len: usize) -> Vec<(
     while start + l <= profile_m.len() {
         let seg = &profile_m[start..start + l];
         let mean = seg.iter().sum::<f64>() / l as f64;
-        let slope = seg.iter().enumerate().map(|(i, z)| (i as f64 - um) * (z - mean)).sum::<f64>() / suu;
+        let slope = seg
+            .iter()
+            .enumerate()
+            .map(|(i, z)| (i as f64 - um) * (z - mean))
+            .sum::<f64>()
+            / suu;
         for (i, z) in seg.iter().enumerate() {
             let detrended = z - mean - slope * (i as f64 - um);
             buf[i] = Complex::new(detrended * window[i], 0.0);
@@ -258,7 +265,9 @@ pub fn welch_psd(profile_m: &[f64], spacing_m: f64, segment_len: usize) -> Vec<(
         start += step;
     }
     let scale = 2.0 * spacing_m / (w2 * count as f64);
-    (1..l / 2).map(|k| (k as f64 / (l as f64 * spacing_m), acc[k] * scale)).collect()
+    (1..l / 2)
+        .map(|k| (k as f64 / (l as f64 * spacing_m), acc[k] * scale))
+        .collect()
 }
 
 /// Fitted ISO 8608 `G_d(n₀)`, m³, of a profile (m, uniform `spacing_m`), with w = 2 fixed,
@@ -286,8 +295,11 @@ pub fn estimate_gd_n0_m3(profile_m: &[f64], spacing_m: f64) -> Option<f64> {
     let mut lo = n_lo;
     while lo * third <= n_hi * 1.000001 {
         let hi = lo * third;
-        let bins: Vec<f64> =
-            psd.iter().filter(|(n, _)| *n >= lo && *n < hi).map(|(_, g)| *g).collect();
+        let bins: Vec<f64> = psd
+            .iter()
+            .filter(|(n, _)| *n >= lo && *n < hi)
+            .map(|(_, g)| *g)
+            .collect();
         if !bins.is_empty() {
             let g_band = bins.iter().sum::<f64>() / bins.len() as f64;
             let n_c = (lo * hi).sqrt();

@@ -110,7 +110,10 @@ fn mean_filter(v: &[f64], half: usize) -> Vec<f64> {
 /// The curvature the classification works on: median then mean filtered.
 pub fn smoothed_curvature(kappa: &[f64], ds_m: f64, p: &SegmentParams) -> Vec<f64> {
     let half = |len_m: f64| ((len_m / ds_m / 2.0).round() as usize).min(kappa.len() / 2);
-    mean_filter(&median_filter(kappa, half(p.median_window_m)), half(p.mean_window_m))
+    mean_filter(
+        &median_filter(kappa, half(p.median_window_m)),
+        half(p.mean_window_m),
+    )
 }
 
 /// Curved runs `(sign, first, last)` (grid indices, inclusive) by hysteresis and merging.
@@ -146,7 +149,8 @@ fn curved_runs(k: &[f64], ds_m: f64, p: &SegmentParams) -> Vec<(f64, usize, usiz
 pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
     let ds = road.grid_spacing_m();
     let s0 = road.start_station_m();
-    let k = smoothed_curvature(road.grid_curvature_per_m(), ds, p);
+    let raw = road.grid_curvature_per_m();
+    let k = smoothed_curvature(raw, ds, p);
     let n = k.len();
     if n < 3 {
         return Vec::new();
@@ -197,18 +201,25 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
                     if i - j0 >= min_arc {
                         // The plateau test needs the whole window on the arc, so it stops
                         // half a window short of the tangent points: extend each run while
-                        // the curvature stays within `ARC_EXTEND_TOL` of its median.
+                        // the unsmoothed curvature stays near the run's median — within
+                        // `ARC_EXTEND_TOL`, or three robust standard deviations of the
+                        // survey noise when that is larger.
                         let mut vals: Vec<f64> = k[j0..=i].iter().map(|v| v * sign).collect();
                         let m = vals.len() / 2;
                         let (_, med, _) = vals.select_nth_unstable_by(m, f64::total_cmp);
                         let med = *med;
-                        let near = |x: f64| (x * sign - med).abs() <= ARC_EXTEND_TOL * med;
+                        let mut dev: Vec<f64> =
+                            raw[j0..=i].iter().map(|v| (v * sign - med).abs()).collect();
+                        let md = dev.len() / 2;
+                        let (_, mad, _) = dev.select_nth_unstable_by(md, f64::total_cmp);
+                        let tol = (ARC_EXTEND_TOL * med).max(3.0 * 1.4826 * *mad);
+                        let near = |x: f64| (x * sign - med).abs() <= tol;
                         let mut lo = j0;
                         let floor = arcs.last().map_or(a, |r: &(usize, usize)| r.1 + 1);
-                        while lo > floor && near(k[lo - 1]) {
+                        while lo > floor && near(raw[lo - 1]) {
                             lo -= 1;
                         }
-                        while i < b && near(k[i + 1]) {
+                        while i < b && near(raw[i + 1]) {
                             i += 1;
                         }
                         arcs.push((lo, i));
@@ -229,7 +240,10 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
                         let (_, med, _) = vals.select_nth_unstable_by(m, f64::total_cmp);
                         (1.0 / *med, (j0 + j1) / 2)
                     })
-                    .fold((f64::INFINITY, a), |acc, x| if x.0 < acc.0 { x } else { acc })
+                    .fold(
+                        (f64::INFINITY, a),
+                        |acc, x| if x.0 < acc.0 { x } else { acc },
+                    )
             };
             let (arc_a, arc_b) = match (arcs.first(), arcs.last()) {
                 (Some(f), Some(l)) => (f.0, l.1),
@@ -250,14 +264,28 @@ pub fn find_curves(road: &Road, p: &SegmentParams) -> Vec<Curve> {
             let superelevation = cs[sharp_i] * sign;
             let adverse = (arc_a..=arc_b).any(|i| cs[i] * sign < 0.0);
             let range = a..=b;
-            let fold_min = |v: &[f64]| v[range.clone()].iter().copied().fold(f64::INFINITY, f64::min);
-            let fold_max = |v: &[f64]| v[range.clone()].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let fold_min = |v: &[f64]| {
+                v[range.clone()]
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let fold_max = |v: &[f64]| {
+                v[range.clone()]
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
             let (iri, class) = curve_roughness(road, station(a), station(b));
             Curve {
                 curve_no: no as u32 + 1,
                 start_station_m: station(a),
                 end_station_m: station(b),
-                direction: if sign > 0.0 { Direction::Left } else { Direction::Right },
+                direction: if sign > 0.0 {
+                    Direction::Left
+                } else {
+                    Direction::Right
+                },
                 min_radius_m,
                 superelevation,
                 adverse_superelevation: adverse,
@@ -288,7 +316,11 @@ fn ramp_zero(k: &[f64], sign: f64, lo: usize, hi: usize, k_ref: f64, entry: bool
     }
     let v = |i: usize| k[i] * sign;
     // Walk from the arc toward the tangent: first below 75 %, then below 25 %.
-    let idx: Vec<usize> = if entry { (lo..=hi).rev().collect() } else { (lo..=hi).collect() };
+    let idx: Vec<usize> = if entry {
+        (lo..=hi).rev().collect()
+    } else {
+        (lo..=hi).collect()
+    };
     let p75 = idx.iter().position(|&i| v(i) < 0.75 * k_ref)?;
     let p25 = idx.iter().skip(p75).position(|&i| v(i) < 0.25 * k_ref)? + p75;
     if p25 <= p75 + 1 {
@@ -308,12 +340,18 @@ fn ramp_zero(k: &[f64], sign: f64, lo: usize, hi: usize, k_ref: f64, entry: bool
         return None;
     }
     let z = zero.round().clamp(lo as f64, hi as f64) as usize;
-    Some(if entry { z.clamp(lo, idx[p25]) } else { z.clamp(idx[p25], hi) })
+    Some(if entry {
+        z.clamp(lo, idx[p25])
+    } else {
+        z.clamp(idx[p25], hi)
+    })
 }
 
 /// IRI (mean of both tracks, m/km) and estimated ISO 8608 class over `[from, to]`.
 fn curve_roughness(road: &Road, from_m: f64, to_m: f64) -> (Option<f64>, Option<String>) {
-    let Some(p) = road.profile() else { return (None, None) };
+    let Some(p) = road.profile() else {
+        return (None, None);
+    };
     let l = p.track_slice_m(true, from_m, to_m);
     let r = p.track_slice_m(false, from_m, to_m);
     let dx = p.spacing_m();
@@ -322,7 +360,11 @@ fn curve_roughness(road: &Road, from_m: f64, to_m: f64) -> (Option<f64>, Option<
         _ => None,
     };
     let class = match (estimate_gd_n0_m3(&l, dx), estimate_gd_n0_m3(&r, dx)) {
-        (Some(a), Some(b)) => Some(RoughnessClass::from_gd_n0_m3((a * b).sqrt()).letter().to_string()),
+        (Some(a), Some(b)) => Some(
+            RoughnessClass::from_gd_n0_m3((a * b).sqrt())
+                .letter()
+                .to_string(),
+        ),
         _ => None,
     };
     (iri, class)

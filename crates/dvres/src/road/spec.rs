@@ -70,7 +70,10 @@ pub enum ProfileInput {
 
 impl Default for ProfileInput {
     fn default() -> Self {
-        ProfileInput::Iso8608 { class: RoughnessClass::B, seed: 0 }
+        ProfileInput::Iso8608 {
+            class: RoughnessClass::B,
+            seed: 0,
+        }
     }
 }
 

@@ -1,14 +1,26 @@
 //! Fixed-step integrators. The model supplies derivatives ([`System::derivatives`]); the
 //! integrator owns stepping, with `dt` always passed in.
 //!
-//! Chosen by measurement (`tests/sim_integrator.rs`, `benches/sim.rs`): classic RK4 at
-//! 2.5 ms (4 steps per telemetry period T = 0.01 s) is the default. Every stiff mode of the
-//! vehicle is kept explicit-friendly by the model itself (wheel spin through a longitudinal
-//! slip relaxation state, see `vehicle::body`), so the largest eigenvalues are the wheel-hop
-//! modes (≈ 90 rad/s car, ≈ 150 rad/s heavy) and the slip lags (|v|/σ ≈ 100 s⁻¹ at 40 m/s)
-//! — RK4's stability bound |λ·dt| < 2.78 leaves a factor ≥ 7 at 2.5 ms. Halving the step
-//! changes F_RMS and LTR_max by far less than the 0.5 % DESIGN asks (see the test). Heun
-//! (RK2) is kept for the comparison: at equal cost (2 × the steps) it is less accurate.
+//! Chosen by measurement (`tests/sim_integrator.rs --nocapture`, errors of F_RMS and LTR_max
+//! against RK4 at 1 ms; `benches/sim.rs`): classic RK4, 5 ms up to 20 m/s and subdivided in
+//! proportion to speed above (`SimOptions::step_reference_speed_mps`), is the default.
+//!
+//! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms |
+//! |---|---|---|---|---|---|
+//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0014 % |
+//! | suv ISO 8608 C, 25 m/s | 0.007 % | 0.11 % | 2.2 % | 0.24 % | 0.48 % |
+//! | suv ISO 8608 C, 50 m/s | 0.012 % | 8.2 % | 38 % | 0.18 % | 16.6 % |
+//! | heavy_duty ISO C, 7 m/s, 630° | 0.002 % | 0.011 % | 0.017 % | 0.010 % | 0.008 % |
+//!
+//! (largest of the two errors). The smooth-road response is resolved at 10 ms; what needs
+//! small steps is the road profile under a fast wheel: at 50 m/s the ISO band's shortest
+//! wavelength (0.35 m) passes in 7 ms. Hence a step bounded by the travel per step (0.1 m: 5 ms ≤ 20 m/s, 2.5 ms ≤ 40 m/s, …).
+//! Heun costs half as much per step but needs 2–4 × the steps for the same error on rough
+//! roads. The model keeps every stiff mode explicit-friendly (wheel spin through a slip
+//! relaxation state, rate-limited brake regularisation, see `vehicle::body`): the largest
+//! eigenvalues are the wheel-hop modes (≈ 70 rad/s car, ≈ 150 rad/s heavy) and the slip lags
+//! (|v|/σ ≤ 300 s⁻¹), inside RK4's stability bound |λ·dt| < 2.78 at the steps used; a hard
+//! stop through lock-up runs stably even at 10 ms (`tests/sim_run.rs`).
 
 use serde::{Deserialize, Serialize};
 
@@ -59,41 +71,48 @@ impl Integrator {
     }
 
     /// Advances `state` from `t_s` to `t_s + dt_s`.
-    pub fn step<S: System>(&mut self, sys: &S, t_s: f64, dt_s: f64, state: &mut [f64], work: &mut S::Work) {
+    pub fn step<S: System>(
+        &mut self,
+        sys: &S,
+        t_s: f64,
+        dt_s: f64,
+        state: &mut [f64],
+        work: &mut S::Work,
+    ) {
         let n = state.len();
         match self.kind {
             IntegratorKind::Rk4 => {
                 let h2 = 0.5 * dt_s;
                 sys.derivatives(t_s, state, &mut self.k1, work);
-                for i in 0..n {
-                    self.tmp[i] = state[i] + h2 * self.k1[i];
-                }
+                axpy(&mut self.tmp, state, h2, &self.k1);
                 sys.derivatives(t_s + h2, &self.tmp, &mut self.k2, work);
-                for i in 0..n {
-                    self.tmp[i] = state[i] + h2 * self.k2[i];
-                }
+                axpy(&mut self.tmp, state, h2, &self.k2);
                 sys.derivatives(t_s + h2, &self.tmp, &mut self.k3, work);
-                for i in 0..n {
-                    self.tmp[i] = state[i] + dt_s * self.k3[i];
-                }
+                axpy(&mut self.tmp, state, dt_s, &self.k3);
                 sys.derivatives(t_s + dt_s, &self.tmp, &mut self.k4, work);
                 let h6 = dt_s / 6.0;
-                for i in 0..n {
-                    state[i] += h6 * (self.k1[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
+                for (i, x) in state.iter_mut().enumerate().take(n) {
+                    *x += h6 * (self.k1[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
                 }
             }
             IntegratorKind::Heun => {
                 sys.derivatives(t_s, state, &mut self.k1, work);
-                for i in 0..n {
-                    self.tmp[i] = state[i] + dt_s * self.k1[i];
-                }
+                axpy(&mut self.tmp, state, dt_s, &self.k1);
                 sys.derivatives(t_s + dt_s, &self.tmp, &mut self.k2, work);
-                for i in 0..n {
-                    state[i] += 0.5 * dt_s * (self.k1[i] + self.k2[i]);
+                for (i, x) in state.iter_mut().enumerate().take(n) {
+                    *x += 0.5 * dt_s * (self.k1[i] + self.k2[i]);
                 }
             }
         }
         sys.normalize(state);
+    }
+}
+
+/// `out = x + h·k`, element-wise.
+#[inline]
+fn axpy(out: &mut [f64], x: &[f64], h: f64, k: &[f64]) {
+    for ((o, xi), ki) in out.iter_mut().zip(x).zip(k) {
+        *o = xi + h * ki;
     }
 }
 

@@ -91,7 +91,11 @@ impl Signal {
                     v.max(*end_value)
                 }
             }
-            Signal::Step { time_s, before, after } => {
+            Signal::Step {
+                time_s,
+                before,
+                after,
+            } => {
                 if t_s < *time_s {
                     *before
                 } else {
@@ -107,7 +111,8 @@ impl Signal {
                 if t_s < *start_s {
                     *offset
                 } else {
-                    offset + amplitude * (std::f64::consts::TAU * frequency_hz * (t_s - start_s)).sin()
+                    offset
+                        + amplitude * (std::f64::consts::TAU * frequency_hz * (t_s - start_s)).sin()
                 }
             }
             Signal::Series { points } => {
@@ -144,7 +149,11 @@ impl Signal {
                 rate_per_s,
                 end_value,
             } => finite(&[*start_s, *start_value, *rate_per_s, *end_value]),
-            Signal::Step { time_s, before, after } => finite(&[*time_s, *before, *after]),
+            Signal::Step {
+                time_s,
+                before,
+                after,
+            } => finite(&[*time_s, *before, *after]),
             Signal::Sine {
                 offset,
                 amplitude,
@@ -166,10 +175,11 @@ impl Signal {
 }
 
 /// Longitudinal input of an open-loop manoeuvre.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SpeedInput {
     /// Keep the speed of the first observation (PI). Default.
+    #[default]
     Hold,
     /// Follow a target speed signal, m/s (PI).
     Target {
@@ -178,12 +188,6 @@ pub enum SpeedInput {
     },
     /// No drive or brake torque.
     Coast,
-}
-
-impl Default for SpeedInput {
-    fn default() -> Self {
-        SpeedInput::Hold
-    }
 }
 
 /// An open-loop manoeuvre: steering-wheel angle and speed over time.
@@ -229,7 +233,11 @@ impl OpenLoop {
         if let SpeedInput::Target { signal } = &spec.speed {
             signal.validate()?;
         }
-        if !(spec.kp_per_s.is_finite() && spec.ki_per_s2.is_finite() && spec.kp_per_s >= 0.0 && spec.ki_per_s2 >= 0.0) {
+        if !(spec.kp_per_s.is_finite()
+            && spec.ki_per_s2.is_finite()
+            && spec.kp_per_s >= 0.0
+            && spec.ki_per_s2 >= 0.0)
+        {
             return Err("speed PI gains must be finite and ≥ 0".into());
         }
         Ok(OpenLoop {
@@ -247,7 +255,9 @@ impl OpenLoop {
     pub fn constant(steer_wheel_deg: f64, vehicle: &Vehicle) -> Self {
         OpenLoop {
             spec: OpenLoopSpec {
-                steer_wheel_deg: Signal::Constant { value: steer_wheel_deg },
+                steer_wheel_deg: Signal::Constant {
+                    value: steer_wheel_deg,
+                },
                 speed: SpeedInput::Hold,
                 kp_per_s: default_kp(),
                 ki_per_s2: default_ki(),
@@ -343,7 +353,8 @@ mod tests {
         let text = r#"{"steer_wheel_deg":{"kind":"series","points":[[0,0],[2,45]]},"speed":{"mode":"target","signal":{"kind":"constant","value":13.9}}}"#;
         let spec: OpenLoopSpec = serde_json::from_str(text).expect("valid spec");
         assert_eq!(spec.kp_per_s, 1.0);
-        let back: OpenLoopSpec = serde_json::from_str(&serde_json::to_string(&spec).expect("ser")).expect("de");
+        let back: OpenLoopSpec =
+            serde_json::from_str(&serde_json::to_string(&spec).expect("ser")).expect("de");
         assert_eq!(back, spec);
     }
 }

@@ -1,10 +1,15 @@
 //! The run loop shared by the full and single-track models.
+// Negated comparisons (`!(x > 0.0)`) are deliberate here: they also reject NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use nalgebra::{Quaternion, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
 use super::integrator::{Integrator, IntegratorKind, System};
-use super::{Command, Controller, ModelKind, Observation, RunSpec, SimError, Telemetry, Termination, TireChannels};
+use super::{
+    Command, Controller, ModelKind, Observation, RunSpec, SimError, Telemetry, Termination,
+    TireChannels,
+};
 use crate::road::Surface;
 use crate::units::{G_MPS2, TELEMETRY_PERIOD_S};
 use crate::vehicle::body::{FullLayout, FullModel, FullWork};
@@ -34,6 +39,15 @@ pub struct SimOptions {
     pub spin_sideslip_deg: f64,
     /// Forward speed below which the run ends `Stalled` (after 1 s), m/s. Default 0.3.
     pub stall_speed_mps: f64,
+    /// Speed above which the step shrinks, m/s: each telemetry period uses
+    /// `step_s / ceil(|v| / this)` so that a wheel travels at most `step_s × this` per step
+    /// (0.1 m at the defaults) — the road profile's short wavelengths (ISO 8608 band up to
+    /// 2.83 cycle/m) need it, a smooth road does not. Default 20; `f64::INFINITY` disables.
+    /// Halving `step_s` halves every step, so the convergence check stays meaningful.
+    pub step_reference_speed_mps: f64,
+    /// Full model: apply the tires' aligning moments Mz to the body. Default true; false
+    /// skips the Magic Formula's Mz equations (faster screening).
+    pub aligning_moment: bool,
 }
 
 impl Default for SimOptions {
@@ -45,6 +59,8 @@ impl Default for SimOptions {
             spin_heading_deg: 90.0,
             spin_sideslip_deg: 45.0,
             stall_speed_mps: 0.3,
+            aligning_moment: true,
+            step_reference_speed_mps: 20.0,
         }
     }
 }
@@ -75,7 +91,13 @@ trait Plant: System {
 
 impl Plant for FullModel<'_> {
     fn set_controls(&mut self, cmd: &Command, speed_mps: f64, work: &FullWork) {
-        FullModel::set_controls(self, cmd.steer_wheel_rad, cmd.drive_torque_nm, cmd.brake_torque_nm, speed_mps);
+        FullModel::set_controls(
+            self,
+            cmd.steer_wheel_rad,
+            cmd.drive_torque_nm,
+            cmd.brake_torque_nm,
+            speed_mps,
+        );
         self.update_relaxation(work);
     }
     fn kin(&self, x: &[f64], w: &FullWork) -> Kin {
@@ -99,7 +121,6 @@ impl Plant for FullModel<'_> {
     fn push_tires(&self, w: &FullWork, _kin: &Kin, tel: &mut Telemetry) {
         let v = self.vehicle();
         let (mut l_all, mut r_all) = (0.0, 0.0);
-        let n_axles = tel.ltr_axle.len();
         let mut per_axle = [(0.0_f64, 0.0_f64); 16];
         for (k, t) in w.tires.iter().enumerate() {
             let slot = v.tire_slot(k);
@@ -122,13 +143,17 @@ impl Plant for FullModel<'_> {
             ch.alpha_deg.push(t.alpha_rad.to_degrees());
             ch.kappa.push(t.kappa);
             let cap = t.friction * t.fz_n;
-            ch.util.push(if cap > 0.0 { t.fx_n.hypot(t.fy_n) / cap } else { 0.0 });
+            ch.util.push(if cap > 0.0 {
+                t.fx_n.hypot(t.fy_n) / cap
+            } else {
+                0.0
+            });
             ch.friction.push(t.friction);
         }
         tel.ltr.push(ltr(l_all, r_all));
-        for a in 0..n_axles {
-            let (l, r) = if a < 16 { per_axle[a] } else { (0.0, 0.0) };
-            tel.ltr_axle[a].push(ltr(l, r));
+        for (a, col) in tel.ltr_axle.iter_mut().enumerate() {
+            let (l, r) = per_axle.get(a).copied().unwrap_or((0.0, 0.0));
+            col.push(ltr(l, r));
         }
     }
     fn channels(&self) -> (usize, Vec<TireChannels>) {
@@ -150,7 +175,13 @@ impl Plant for FullModel<'_> {
 
 impl Plant for SingleTrackModel<'_> {
     fn set_controls(&mut self, cmd: &Command, speed_mps: f64, _work: &SingleTrackWork) {
-        SingleTrackModel::set_controls(self, cmd.steer_wheel_rad, cmd.drive_torque_nm, cmd.brake_torque_nm, speed_mps);
+        SingleTrackModel::set_controls(
+            self,
+            cmd.steer_wheel_rad,
+            cmd.drive_torque_nm,
+            cmd.brake_torque_nm,
+            speed_mps,
+        );
     }
     fn kin(&self, x: &[f64], w: &SingleTrackWork) -> Kin {
         Kin {
@@ -183,10 +214,15 @@ impl Plant for SingleTrackModel<'_> {
             ch.alpha_deg.push(o.alpha_rad.to_degrees());
             ch.kappa.push(0.0);
             let cap = o.friction * o.fz_n;
-            ch.util.push(if cap > 0.0 { o.fx_n.hypot(o.fy_n) / cap } else { 0.0 });
+            ch.util.push(if cap > 0.0 {
+                o.fx_n.hypot(o.fy_n) / cap
+            } else {
+                0.0
+            });
             ch.friction.push(o.friction);
         }
-        tel.ltr.push((2.0 * h * kin.ay / (t_mean * G_MPS2)).clamp(-1.0, 1.0));
+        tel.ltr
+            .push((2.0 * h * kin.ay / (t_mean * G_MPS2)).clamp(-1.0, 1.0));
     }
     fn channels(&self) -> (usize, Vec<TireChannels>) {
         let n = self.vehicle().axle_count();
@@ -242,11 +278,17 @@ pub fn run_with(
 ) -> Result<Telemetry, SimError> {
     let period = TELEMETRY_PERIOD_S;
     if !(spec.step_s > 0.0 && spec.step_s <= period) {
-        return Err(SimError::InvalidSpec(format!("step_s = {} must lie in (0, 0.01] s", spec.step_s)));
+        return Err(SimError::InvalidSpec(format!(
+            "step_s = {} must lie in (0, 0.01] s",
+            spec.step_s
+        )));
     }
     let n_sub = (period / spec.step_s).round() as usize;
     if ((n_sub as f64) * spec.step_s - period).abs() > 1e-9 {
-        return Err(SimError::InvalidSpec(format!("step_s = {} must divide T = 0.01 s", spec.step_s)));
+        return Err(SimError::InvalidSpec(format!(
+            "step_s = {} must divide T = 0.01 s",
+            spec.step_s
+        )));
     }
     let start = spec.start_station_m.max(road.start_station_m());
     let end = spec.end_station_m.min(road.end_station_m());
@@ -255,10 +297,9 @@ pub fn run_with(
             "end station {end} m must lie beyond the start station {start} m"
         )));
     }
-    if !(spec.initial_speed_mps.is_finite() && spec.initial_speed_mps >= 0.0)
-        || !spec.initial_lateral_offset_m.is_finite()
-        || !(spec.max_time_s > 0.0)
-    {
+    let speed_ok = spec.initial_speed_mps.is_finite() && spec.initial_speed_mps >= 0.0;
+    let time_ok = spec.max_time_s > 0.0;
+    if !speed_ok || !spec.initial_lateral_offset_m.is_finite() || !time_ok {
         return Err(SimError::InvalidSpec(
             "initial speed ≥ 0, finite offset and max_time_s > 0 required".into(),
         ));
@@ -266,15 +307,42 @@ pub fn run_with(
     match spec.model {
         ModelKind::Full => {
             let mut model = FullModel::new(vehicle, road);
-            let state = model.initial_state(start, spec.initial_lateral_offset_m, spec.initial_speed_mps);
+            model.set_aligning_moment(opts.aligning_moment);
+            let state =
+                model.initial_state(start, spec.initial_lateral_offset_m, spec.initial_speed_mps);
             let work = FullWork::new(vehicle, start);
-            drive(&mut model, state, work, road, controller, spec, opts, n_sub, start, end, vehicle.mass_kg())
+            drive(
+                &mut model,
+                state,
+                work,
+                road,
+                controller,
+                spec,
+                opts,
+                n_sub,
+                start,
+                end,
+                vehicle.mass_kg(),
+            )
         }
         ModelKind::SingleTrack => {
             let mut model = SingleTrackModel::new(vehicle, road);
-            let state = model.initial_state(start, spec.initial_lateral_offset_m, spec.initial_speed_mps);
+            let state =
+                model.initial_state(start, spec.initial_lateral_offset_m, spec.initial_speed_mps);
             let work = SingleTrackWork::new(vehicle, start);
-            drive(&mut model, state, work, road, controller, spec, opts, n_sub, start, end, vehicle.mass_kg())
+            drive(
+                &mut model,
+                state,
+                work,
+                road,
+                controller,
+                spec,
+                opts,
+                n_sub,
+                start,
+                end,
+                vehicle.mass_kg(),
+            )
         }
     }
 }
@@ -366,7 +434,10 @@ fn drive<P: Plant>(
         if k.z_m.is_finite() && k.z_m < sp.height_m - RUNAWAY_DEPTH_M {
             return Err(SimError::Diverged {
                 t_s: t,
-                what: format!("body CG {:.2} m below the road surface", sp.height_m - k.z_m),
+                what: format!(
+                    "body CG {:.2} m below the road surface",
+                    sp.height_m - k.z_m
+                ),
             });
         }
         if !k.yaw_rate.is_finite() || k.yaw_rate.abs() > RUNAWAY_RATE_RADPS || !k.ay.is_finite() {
@@ -377,7 +448,11 @@ fn drive<P: Plant>(
         }
         let cl = road.centerline(sp.station_m);
         let heading_err = wrap_pi(k.yaw_rad - cl.heading_rad);
-        let beta = if k.vx.abs() > 0.5 { k.vy.atan2(k.vx.abs()) } else { 0.0 };
+        let beta = if k.vx.abs() > 0.5 {
+            k.vy.atan2(k.vx.abs())
+        } else {
+            0.0
+        };
         tel.t_s.push(t);
         tel.station_m.push(sp.station_m);
         tel.x_m.push(k.x_m);
@@ -430,15 +505,26 @@ fn drive<P: Plant>(
             steer_wheel_rad: cmd.steer_wheel_rad,
         };
         cmd = controller.command(&obs, road, period);
-        if !(cmd.steer_wheel_rad.is_finite() && cmd.drive_torque_nm.is_finite() && cmd.brake_torque_nm.is_finite()) {
+        if !(cmd.steer_wheel_rad.is_finite()
+            && cmd.drive_torque_nm.is_finite()
+            && cmd.brake_torque_nm.is_finite())
+        {
             return Err(SimError::Diverged {
                 t_s: t,
                 what: format!("controller command is not finite: {cmd:?}"),
             });
         }
         model.set_controls(&cmd, k.vx, &work);
-        for j in 0..n_sub {
-            integ.step(&*model, t + j as f64 * dt, dt, &mut state, &mut work);
+        // Speed-dependent subdivision (see `SimOptions::step_reference_speed_mps`).
+        let split =
+            if opts.step_reference_speed_mps.is_finite() && opts.step_reference_speed_mps > 0.0 {
+                ((speed / opts.step_reference_speed_mps).ceil() as usize).clamp(1, 8)
+            } else {
+                1
+            };
+        let h = dt / split as f64;
+        for j in 0..n_sub * split {
+            integ.step(&*model, t + j as f64 * h, h, &mut state, &mut work);
         }
         row += 1;
     }

@@ -170,6 +170,8 @@ pub struct FullModel<'a> {
     /// Lateral relaxation length of each tire, m, at its load of the latest telemetry row
     /// (held like the controls: σα varies slowly with load, and its evaluation is not free).
     sigma_a_m: Vec<f64>,
+    /// Whether the tires' aligning moments act on the body (yaw). Default true.
+    aligning_moment: bool,
     gravity_world: Vector3<f64>,
 }
 
@@ -188,7 +190,12 @@ impl<'a> FullModel<'a> {
             drive_nm: vec![0.0; v.stations.len()],
             brake_nm: vec![0.0; v.stations.len()],
             brake_eps_radps: vec![SPIN_EPS_RADPS; v.stations.len()],
-            sigma_a_m: v.tires.iter().map(|t| v.tire.relaxation_length_m(t.static_fz_n)).collect(),
+            sigma_a_m: v
+                .tires
+                .iter()
+                .map(|t| v.tire.relaxation_length_m(t.static_fz_n))
+                .collect(),
+            aligning_moment: true,
             gravity_world: Vector3::new(0.0, 0.0, -G_MPS2),
         }
     }
@@ -197,18 +204,30 @@ impl<'a> FullModel<'a> {
     /// torque (limited by the engine envelope at `speed_mps`, split equally over the
     /// driven stations — open differentials) and total brake torque (through the pressure
     /// table, so per axle with the table's bias, clamped to its maximum).
-    pub fn set_controls(&mut self, steer_wheel_rad: f64, drive_torque_nm: f64, brake_torque_nm: f64, speed_mps: f64) {
+    pub fn set_controls(
+        &mut self,
+        steer_wheel_rad: f64,
+        drive_torque_nm: f64,
+        brake_torque_nm: f64,
+        speed_mps: f64,
+    ) {
         let mut angles = [0.0_f64; 64];
         let n = self.v.tires.len().min(64);
         self.v.road_wheel_angles(steer_wheel_rad, &mut angles[..n]);
         for (k, cs) in self.steer_cs.iter_mut().enumerate().take(n) {
             *cs = (angles[k].cos(), angles[k].sin());
         }
-        let drive = drive_torque_nm.max(0.0).min(self.v.drive.max_torque_nm(speed_mps));
+        let drive = drive_torque_nm
+            .max(0.0)
+            .min(self.v.drive.max_torque_nm(speed_mps));
         let per_station = drive / self.v.driven_stations.max(1) as f64;
         let pressure = self.v.brakes.pressure_for_total(brake_torque_nm.max(0.0));
         for (s, st) in self.v.stations.iter().enumerate() {
-            self.drive_nm[s] = if self.v.axles[st.axle].driven { per_station } else { 0.0 };
+            self.drive_nm[s] = if self.v.axles[st.axle].driven {
+                per_station
+            } else {
+                0.0
+            };
             self.brake_nm[s] = if brake_torque_nm > 0.0 {
                 self.v.brakes.per_wheel_nm(st.axle, pressure)
             } else {
@@ -217,6 +236,13 @@ impl<'a> FullModel<'a> {
             let j = self.v.axles[st.axle].wheel_inertia_kgm2;
             self.brake_eps_radps[s] = SPIN_EPS_RADPS.max(self.brake_nm[s] * BRAKE_TAU_S / j);
         }
+    }
+
+    /// Whether the tires' aligning moments Mz act on the body (default true). Without them
+    /// the Magic Formula skips its Mz equations (about a third of its cost); the yaw balance
+    /// changes by the pneumatic-trail moment, ≈ 1–3 % of the axle moments.
+    pub fn set_aligning_moment(&mut self, on: bool) {
+        self.aligning_moment = on;
     }
 
     /// Updates the held relaxation lengths from the loads of the latest evaluation.
@@ -269,7 +295,8 @@ impl<'a> FullModel<'a> {
     /// Rotation body → world of a state.
     #[inline]
     pub fn rotation(state: &[f64]) -> Matrix3<f64> {
-        let q = UnitQuaternion::new_normalize(Quaternion::new(state[6], state[3], state[4], state[5]));
+        let q =
+            UnitQuaternion::new_normalize(Quaternion::new(state[6], state[3], state[4], state[5]));
         *q.to_rotation_matrix().matrix()
     }
 }
@@ -314,7 +341,9 @@ impl System for FullModel<'_> {
                 let ts = &v.tires[t];
                 let p_body = Vector3::new(st.x_body_m, ts.y_body_m, st.z_body_m + z);
                 let c_world = pos + rm * p_body;
-                let sp = self.road.surface_at(c_world.x, c_world.y, w.tires[t].station_m);
+                let sp = self
+                    .road
+                    .surface_at(c_world.x, c_world.y, w.tires[t].station_m);
                 let n = sp.normal_world;
                 n_sum += n;
                 let d = (c_world.z - sp.height_m) * n.z; // wheel-centre distance from the road plane
@@ -354,14 +383,19 @@ impl System for FullModel<'_> {
                 let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
                 dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / ts.sigma_x_m;
 
-                let forces = v.tire.forces(&TireInput {
+                let input = TireInput {
                     fz_n: fz,
                     slip_angle_rad: alpha_lag,
                     slip_ratio: kappa_lag,
                     camber_rad: camber,
                     road_friction: sp.friction,
                     speed_mps: vx.abs(),
-                });
+                };
+                let forces = if self.aligning_moment {
+                    v.tire.forces(&input)
+                } else {
+                    v.tire.forces_xy(&input)
+                };
                 let f_world = ex * forces.fx_n + ey * forces.fy_n + n * fz;
                 let f_body = rt * f_world;
                 // Lateral part through the linkage: along the line from the contact patch to
@@ -412,7 +446,11 @@ impl System for FullModel<'_> {
         w.accel_body = Vector3::new(a_x - g_body.x, a_y - g_body.y, a_z - g_body.z);
         {
             // Road-plane axes under the vehicle: the mean of the patch normals.
-            let n = if n_sum.norm() > 0.0 { n_sum.normalize() } else { Vector3::z() };
+            let n = if n_sum.norm() > 0.0 {
+                n_sum.normalize()
+            } else {
+                Vector3::z()
+            };
             let hx = rm.column(0).into_owned();
             let ex = (hx - n * hx.dot(&n)).normalize();
             let ey = n.cross(&ex);
@@ -439,7 +477,8 @@ impl System for FullModel<'_> {
             let a = &v.axles[st.axle];
             let p = Vector3::new(st.x_body_m, st.y_body_m, st.z_body_m + x[lay.bump(s)]);
             let a_att = a_in + omdot.cross(&p) + om.cross(&om.cross(&p));
-            let zdd = (w.station_force[s].z - w.spring_force[s]) / a.unsprung_station_kg + g_body.z - a_att.z;
+            let zdd = (w.station_force[s].z - w.spring_force[s]) / a.unsprung_station_kg + g_body.z
+                - a_att.z;
             dx[lay.bump(s)] = x[lay.bump_rate(s)];
             dx[lay.bump_rate(s)] = zdd;
         }

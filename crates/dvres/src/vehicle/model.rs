@@ -8,6 +8,9 @@
 //! sprung weight, and the design wheel-centre positions are placed where the tires carry their
 //! static loads, so that zero suspension deflection *is* the equilibrium.
 
+// Negated comparisons (`!(x > 0.0)`) are deliberate here: they also reject NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use nalgebra::Matrix3;
 
 use super::params::{AxleTireKind, TireSpec, VehicleParams};
@@ -107,6 +110,9 @@ pub struct Vehicle {
     pub(crate) driven_stations: usize,
 }
 
+/// Most axles a vehicle may have (the model keeps per-axle scratch in fixed arrays).
+pub const MAX_AXLES: usize = 16;
+
 fn check_pos(field: &str, v: f64) -> Result<(), VehicleError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -141,14 +147,20 @@ impl Vehicle {
     /// Validates `params` into a vehicle. `tir_text`: the `.tir` file's text when the tire
     /// is `{"model": "pac2002", "tir": <path>}` of a custom vehicle (the caller reads the
     /// file); `None` resolves the name among the built-in tire files.
-    pub fn from_params(params: VehicleParams, tir_text: Option<&str>) -> Result<Self, VehicleError> {
+    pub fn from_params(
+        params: VehicleParams,
+        tir_text: Option<&str>,
+    ) -> Result<Self, VehicleError> {
         let p = &params;
         check_pos("mass_kg", p.mass_kg)?;
         check_pos("cg_height_m", p.cg_height_m)?;
         check_pos("width_m", p.width_m)?;
         check_pos("max_speed_kmh", p.max_speed_kmh)?;
         check_pos("steering.ratio", p.steering.ratio)?;
-        check_pos("steering.max_steer_wheel_deg", p.steering.max_steer_wheel_deg)?;
+        check_pos(
+            "steering.max_steer_wheel_deg",
+            p.steering.max_steer_wheel_deg,
+        )?;
         check_pos("inertia.ixx_kgm2", p.inertia.ixx_kgm2)?;
         check_pos("inertia.iyy_kgm2", p.inertia.iyy_kgm2)?;
         check_pos("inertia.izz_kgm2", p.inertia.izz_kgm2)?;
@@ -159,10 +171,10 @@ impl Vehicle {
                 message: "must be finite".into(),
             });
         }
-        if p.axles.len() < 2 {
+        if p.axles.len() < 2 || p.axles.len() > MAX_AXLES {
             return Err(VehicleError::Invalid {
                 field: "axles".into(),
-                message: format!("need at least 2 axles, got {}", p.axles.len()),
+                message: format!("need 2 … {MAX_AXLES} axles, got {}", p.axles.len()),
             });
         }
         for (i, a) in p.axles.iter().enumerate() {
@@ -221,21 +233,25 @@ impl Vehicle {
             TireSpec::Pac2002 { tir } => {
                 let text = match tir_text {
                     Some(t) => t,
-                    None => crate::tire::builtin_tir(tir).ok_or_else(|| VehicleError::UnknownTire(tir.clone()))?,
+                    None => crate::tire::builtin_tir(tir)
+                        .ok_or_else(|| VehicleError::UnknownTire(tir.clone()))?,
                 };
                 TireModel::from_tir_str(text).map_err(|e| VehicleError::Tire(e.to_string()))?
             }
             TireSpec::Linear(t) => {
-                t.validate().map_err(|e| VehicleError::Tire(e.to_string()))?;
+                t.validate()
+                    .map_err(|e| VehicleError::Tire(e.to_string()))?;
                 TireModel::Linear(*t)
             }
             TireSpec::Brush(t) => {
-                t.validate().map_err(|e| VehicleError::Tire(e.to_string()))?;
+                t.validate()
+                    .map_err(|e| VehicleError::Tire(e.to_string()))?;
                 TireModel::Brush(*t)
             }
             TireSpec::Burckhardt(t) => {
-                t.validate().map_err(|e| VehicleError::Tire(e.to_string()))?;
-                TireModel::Burckhardt(t.clone())
+                t.validate()
+                    .map_err(|e| VehicleError::Tire(e.to_string()))?;
+                TireModel::Burckhardt(*t)
             }
         };
         let r0 = tire.unloaded_radius_m();
@@ -247,8 +263,11 @@ impl Vehicle {
         let m = p.mass_kg;
         let w = m * G_MPS2;
         let n_axles = p.axles.len();
-        let tires_per_side: Vec<usize> =
-            p.axles.iter().map(|a| if a.dual_spacing_m.is_some() { 2 } else { 1 }).collect();
+        let tires_per_side: Vec<usize> = p
+            .axles
+            .iter()
+            .map(|a| if a.dual_spacing_m.is_some() { 2 } else { 1 })
+            .collect();
 
         // Static axle loads. Two axles: statics. More: rigid body on series (spring, tire)
         // axle rates, solved for heave z and pitch θ: Fᵢ = Kᵢ·(z − xᵢ·θ).
@@ -320,8 +339,12 @@ impl Vehicle {
         let turn_centre = match p.steering.turn_centre_from_front_axle_m {
             Some(x) => x,
             None => {
-                let fixed: Vec<f64> =
-                    p.axles.iter().filter(|a| !a.steered).map(|a| a.x_from_front_axle_m).collect();
+                let fixed: Vec<f64> = p
+                    .axles
+                    .iter()
+                    .filter(|a| !a.steered)
+                    .map(|a| a.x_from_front_axle_m)
+                    .collect();
                 if fixed.is_empty() {
                     xcg
                 } else {
@@ -414,7 +437,15 @@ impl Vehicle {
 
         let i = &p.inertia;
         let inertia = Matrix3::new(
-            i.ixx_kgm2, 0.0, -i.ixz_kgm2, 0.0, i.iyy_kgm2, 0.0, -i.ixz_kgm2, 0.0, i.izz_kgm2,
+            i.ixx_kgm2,
+            0.0,
+            -i.ixz_kgm2,
+            0.0,
+            i.iyy_kgm2,
+            0.0,
+            -i.ixz_kgm2,
+            0.0,
+            i.izz_kgm2,
         );
         let inertia_inv = inertia.try_inverse().ok_or_else(|| VehicleError::Invalid {
             field: "inertia".into(),
@@ -431,7 +462,11 @@ impl Vehicle {
             r0,
             max_speed_mps,
         )?;
-        let brakes = BrakeTable::new(&p.brakes.pressure_bar, &p.brakes.torque_per_wheel_nm, n_axles)?;
+        let brakes = BrakeTable::new(
+            &p.brakes.pressure_bar,
+            &p.brakes.torque_per_wheel_nm,
+            n_axles,
+        )?;
         let aero = &p.aero;
         check_nonneg("aero.drag_coefficient", aero.drag_coefficient)?;
         check_nonneg("aero.frontal_area_m2", aero.frontal_area_m2)?;
@@ -456,7 +491,10 @@ impl Vehicle {
             st.axle_cornering_stiffness_npr.clone()
         };
         for (k, c) in st_stiffness_npr.iter().enumerate() {
-            check_pos(&format!("single_track.axle_cornering_stiffness_npr[{k}]"), *c)?;
+            check_pos(
+                &format!("single_track.axle_cornering_stiffness_npr[{k}]"),
+                *c,
+            )?;
         }
         if let Some(mu) = st.friction {
             check_pos("single_track.friction", mu)?;
@@ -481,7 +519,10 @@ impl Vehicle {
             ct_nspm: ct,
             drive,
             brakes,
-            drag_half_rho_cda: 0.5 * aero.air_density_kgpm3 * aero.drag_coefficient * aero.frontal_area_m2,
+            drag_half_rho_cda: 0.5
+                * aero.air_density_kgpm3
+                * aero.drag_coefficient
+                * aero.frontal_area_m2,
             rolling_resistance: p.rolling_resistance,
             max_steer_wheel_rad: p.steering.max_steer_wheel_deg.to_radians(),
             ref_axle,
@@ -619,7 +660,8 @@ impl Vehicle {
             super::params::SteerReference::Centre => 0.0,
             super::params::SteerReference::Inner => ra.track_m / 2.0,
         };
-        let Some(y_centre) = super::steering::turn_centre_y_m(delta_ref, ra.steer_lever_m, half) else {
+        let Some(y_centre) = super::steering::turn_centre_y_m(delta_ref, ra.steer_lever_m, half)
+        else {
             out.iter_mut().for_each(|d| *d = 0.0);
             return;
         };

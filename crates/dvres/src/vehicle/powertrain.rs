@@ -11,6 +11,9 @@
 //! front/rear bias in the ratio of the rows. The requested total torque is mapped back to a
 //! pressure through the (monotonic) total-torque column, clamped to the table's maximum.
 
+// Negated comparisons (`!(x > 0.0)`) are deliberate here: they also reject NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::VehicleError;
 
 /// Spacing of the precomputed drive envelope, m/s.
@@ -61,7 +64,9 @@ impl DriveEnvelope {
             message: "see the schema in vehicle::params".into(),
         };
         if engine_speed_rpm.len() < 2 || engine_speed_rpm.len() != engine_torque_nm.len() {
-            return Err(bad("engine_speed_rpm / engine_torque_nm: equal lengths ≥ 2"));
+            return Err(bad(
+                "engine_speed_rpm / engine_torque_nm: equal lengths ≥ 2",
+            ));
         }
         if engine_speed_rpm.windows(2).any(|w| !(w[1] > w[0])) {
             return Err(bad("engine_speed_rpm: strictly increasing"));
@@ -133,7 +138,9 @@ impl BrakeTable {
             message: m.into(),
         };
         if pressure_bar.len() < 2 || pressure_bar.windows(2).any(|w| !(w[1] > w[0])) {
-            return Err(bad("pressure_bar must have ≥ 2 strictly increasing entries"));
+            return Err(bad(
+                "pressure_bar must have ≥ 2 strictly increasing entries",
+            ));
         }
         if per_wheel_nm.len() != axle_count {
             return Err(bad("torque_per_wheel_nm needs one row per axle"));

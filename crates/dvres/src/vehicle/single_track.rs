@@ -34,7 +34,11 @@ pub fn brush_axle_force_n(cornering_stiffness_npr: f64, alpha_rad: f64, fz_n: f6
         return 0.0;
     }
     let lambda = mu * fz_n / (2.0 * cornering_stiffness_npr * t.abs());
-    let f = if lambda <= 1.0 { lambda * (2.0 - lambda) } else { 1.0 };
+    let f = if lambda <= 1.0 {
+        lambda * (2.0 - lambda)
+    } else {
+        1.0
+    };
     cornering_stiffness_npr * t * f
 }
 
@@ -106,14 +110,22 @@ impl<'a> SingleTrackModel<'a> {
     }
 
     /// Holds new controls (see `FullModel::set_controls`).
-    pub fn set_controls(&mut self, steer_wheel_rad: f64, drive_torque_nm: f64, brake_torque_nm: f64, speed_mps: f64) {
+    pub fn set_controls(
+        &mut self,
+        steer_wheel_rad: f64,
+        drive_torque_nm: f64,
+        brake_torque_nm: f64,
+        speed_mps: f64,
+    ) {
         let mut d = [0.0_f64; 16];
         let n = self.v.axles.len().min(16);
         self.v.axle_steer_angles(steer_wheel_rad, &mut d[..n]);
         for (k, s) in self.steer.iter_mut().enumerate().take(n) {
             *s = (d[k].cos(), d[k].sin(), d[k]);
         }
-        self.drive_nm = drive_torque_nm.max(0.0).min(self.v.drive.max_torque_nm(speed_mps));
+        self.drive_nm = drive_torque_nm
+            .max(0.0)
+            .min(self.v.drive.max_torque_nm(speed_mps));
         self.brake_nm = brake_torque_nm.max(0.0).min(self.v.brakes.max_total_nm());
     }
 

@@ -47,7 +47,10 @@ mod tests {
         assert!((lhs - 2.0 * b / l).abs() < TOL, "seed 003 eq. 4");
         let yc = turn_centre_y_m(-0.2, l, b).expect("turning");
         out = [wheel_angle_rad(yc, l, b), wheel_angle_rad(yc, l, -b)];
-        assert!((out[1] + 0.2).abs() < TOL, "right wheel is inner in a right turn");
+        assert!(
+            (out[1] + 0.2).abs() < TOL,
+            "right wheel is inner in a right turn"
+        );
         assert!(out[0] > -0.2 && out[0] < 0.0);
     }
 
@@ -57,7 +60,9 @@ mod tests {
         let yc = turn_centre_y_m(0.3, 10.0, b).expect("turning");
         let levers = [10.0, 10.0, -5.0, -5.0];
         let ys = [b, -b, b, -b];
-        let out: Vec<f64> = (0..4).map(|i| wheel_angle_rad(yc, levers[i], ys[i])).collect();
+        let out: Vec<f64> = (0..4)
+            .map(|i| wheel_angle_rad(yc, levers[i], ys[i]))
+            .collect();
         assert!(out[2] < 0.0 && out[3] < 0.0);
         // eq. 6 on the left side: tan δ₃ₗ / tan δ₁ₗ = l₃ / l₁.
         assert!((out[2].tan() / out[0].tan() - (-0.5)).abs() < TOL);

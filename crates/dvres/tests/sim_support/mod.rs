@@ -27,7 +27,9 @@ impl RoughPlane {
         let n = (length_m / spacing_m) as usize + 2;
         let mut state = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut rnd = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 11) as f64) / ((1u64 << 53) as f64)
         };
         let (n_lo, n_hi, k) = (0.011_f64, 2.83_f64, 300);
@@ -35,7 +37,7 @@ impl RoughPlane {
             let mut track = vec![0.0; n];
             let ratio = (n_hi / n_lo).powf(1.0 / k as f64);
             for i in 0..k {
-                let f0 = n_lo * ratio.powi(i as i32);
+                let f0 = n_lo * ratio.powi(i);
                 let f1 = f0 * ratio;
                 let fc = (f0 * f1).sqrt();
                 let gd = gd_n0_m3 * (fc / 0.1).powi(-2);
@@ -92,9 +94,18 @@ impl Surface for RoughPlane {
         let w = ((y_m / self.half_track_m + 1.0) / 2.0).clamp(0.0, 1.0);
         let z = zr + (zl - zr) * w;
         let slope_x = sr + (sl - sr) * w;
-        let slope_y = if y_m.abs() < self.half_track_m { (zl - zr) / (2.0 * self.half_track_m) } else { 0.0 };
+        let slope_y = if y_m.abs() < self.half_track_m {
+            (zl - zr) / (2.0 * self.half_track_m)
+        } else {
+            0.0
+        };
         p.height_m += z;
-        p.normal_world = Vector3::new(-(self.plane.grade + slope_x), self.plane.cross_slope - slope_y, 1.0).normalize();
+        p.normal_world = Vector3::new(
+            -(self.plane.grade + slope_x),
+            self.plane.cross_slope - slope_y,
+            1.0,
+        )
+        .normalize();
         p
     }
 }

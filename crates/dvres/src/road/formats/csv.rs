@@ -28,7 +28,11 @@ const KNOWN_COLUMNS: &[&str] = &[
 
 fn parse_number(cell: &str, line: usize, col: usize, expected: &str) -> Result<f64, RoadError> {
     cell.parse::<f64>().map_err(|_| {
-        RoadError::invalid(format!("line {line}, column {col}"), expected, format!("{cell:?}"))
+        RoadError::invalid(
+            format!("line {line}, column {col}"),
+            expected,
+            format!("{cell:?}"),
+        )
     })
 }
 
@@ -60,7 +64,9 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
             if header.is_some() {
                 continue;
             }
-            let Some((key, value)) = meta.split_once(':') else { continue };
+            let Some((key, value)) = meta.split_once(':') else {
+                continue;
+            };
             let key = key.trim();
             let value = value.trim();
             let loc = format!("line {line_no}, column 1");
@@ -70,7 +76,11 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
                 }
                 match v.parse::<f64>() {
                     Ok(x) if x.is_finite() && x > 0.0 => Ok(Some(x)),
-                    _ => Err(RoadError::invalid(&loc, format!("{key}: a positive speed in km/h"), format!("{v:?}"))),
+                    _ => Err(RoadError::invalid(
+                        &loc,
+                        format!("{key}: a positive speed in km/h"),
+                        format!("{v:?}"),
+                    )),
                 }
             };
             match key {
@@ -79,22 +89,40 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
                 "posted_speed_kmh" => posted = pos_speed(value)?,
                 "lane_width_m" => {
                     let v = value.parse::<f64>().map_err(|_| {
-                        RoadError::invalid(&loc, "lane_width_m: a lane width in metres", format!("{value:?}"))
+                        RoadError::invalid(
+                            &loc,
+                            "lane_width_m: a lane width in metres",
+                            format!("{value:?}"),
+                        )
                     })?;
-                    lane_width = RawLaneWidth::Constant { value: v, loc: loc.clone() };
+                    lane_width = RawLaneWidth::Constant {
+                        value: v,
+                        loc: loc.clone(),
+                    };
                 }
                 "roughness" => {
-                    class = if ["none", "null", "smooth"].iter().any(|n| value.eq_ignore_ascii_case(n)) {
+                    class = if ["none", "null", "smooth"]
+                        .iter()
+                        .any(|n| value.eq_ignore_ascii_case(n))
+                    {
                         None
                     } else {
                         Some(RoughnessClass::from_letter(value).ok_or_else(|| {
-                            RoadError::invalid(&loc, "roughness: an ISO 8608 class A … H or none", format!("{value:?}"))
+                            RoadError::invalid(
+                                &loc,
+                                "roughness: an ISO 8608 class A … H or none",
+                                format!("{value:?}"),
+                            )
                         })?)
                     }
                 }
                 "roughness_seed" | "seed" => {
                     seed = value.parse::<u64>().map_err(|_| {
-                        RoadError::invalid(&loc, "roughness_seed: a non-negative integer", format!("{value:?}"))
+                        RoadError::invalid(
+                            &loc,
+                            "roughness_seed: a non-negative integer",
+                            format!("{value:?}"),
+                        )
                     })?
                 }
                 "interpolation" => {
@@ -103,32 +131,43 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
                     } else if value.eq_ignore_ascii_case("linear") {
                         InterpolationMethod::Linear
                     } else {
-                        return Err(RoadError::invalid(&loc, "interpolation: mq or linear", format!("{value:?}")));
+                        return Err(RoadError::invalid(
+                            &loc,
+                            "interpolation: mq or linear",
+                            format!("{value:?}"),
+                        ));
                     }
                 }
                 "shape_parameter_m" => {
-                    interp.shape_parameter_m = if value.is_empty() || value.eq_ignore_ascii_case("null") {
-                        None
-                    } else {
-                        match value.parse::<f64>() {
-                            Ok(x) if x.is_finite() && x > 0.0 => Some(x),
-                            _ => {
-                                return Err(RoadError::invalid(
-                                    &loc,
-                                    "shape_parameter_m: a positive length in metres or null",
-                                    format!("{value:?}"),
-                                ))
+                    interp.shape_parameter_m =
+                        if value.is_empty() || value.eq_ignore_ascii_case("null") {
+                            None
+                        } else {
+                            match value.parse::<f64>() {
+                                Ok(x) if x.is_finite() && x > 0.0 => Some(x),
+                                _ => {
+                                    return Err(RoadError::invalid(
+                                        &loc,
+                                        "shape_parameter_m: a positive length in metres or null",
+                                        format!("{value:?}"),
+                                    ))
+                                }
                             }
                         }
-                    }
                 }
-                other => warnings.push(Warning::new(loc, format!("unknown road field {other:?}, ignored"))),
+                other => warnings.push(Warning::new(
+                    loc,
+                    format!("unknown road field {other:?}, ignored"),
+                )),
             }
             continue;
         }
         match &header {
             None => {
-                header = Some((line_no, line.split(',').map(|c| c.trim().to_string()).collect()));
+                header = Some((
+                    line_no,
+                    line.split(',').map(|c| c.trim().to_string()).collect(),
+                ));
             }
             Some(_) => rows.push((line_no, raw_line.split(',').map(str::trim).collect())),
         }
@@ -156,14 +195,17 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
         }
     }
     let col = |name: &str| columns.iter().position(|c| c == name);
-    let station_col = col("station_m").ok_or_else(|| {
-        RoadError::invalid(&header_loc, "a station_m column", columns.join(","))
-    })?;
+    let station_col = col("station_m")
+        .ok_or_else(|| RoadError::invalid(&header_loc, "a station_m column", columns.join(",")))?;
     let (kind, align_col) = match (col("radius_m"), col("curvature_per_m")) {
         (Some(c), None) => (AlignmentKind::Radius, c),
         (None, Some(c)) => (AlignmentKind::Curvature, c),
         (Some(_), Some(_)) => {
-            return Err(RoadError::invalid(&header_loc, "exactly one of radius_m or curvature_per_m", "both"))
+            return Err(RoadError::invalid(
+                &header_loc,
+                "exactly one of radius_m or curvature_per_m",
+                "both",
+            ))
         }
         (None, None) => {
             return Err(RoadError::invalid(
@@ -174,16 +216,31 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
         }
     };
     if rows.is_empty() {
-        return Err(RoadError::Empty { expected: format!("rows of data after the header on line {header_line}") });
+        return Err(RoadError::Empty {
+            expected: format!("rows of data after the header on line {header_line}"),
+        });
     }
-    let mut channels: Vec<(usize, RawChannel)> = ["cross_slope", "grade", "friction_left", "friction_right", "lane_width_m"]
-        .iter()
-        .filter_map(|k| {
-            col(k).map(|c| {
-                (c, RawChannel { key: k.to_string(), loc: format!("column {} ({k})", c + 1), samples: Vec::new() })
-            })
+    let mut channels: Vec<(usize, RawChannel)> = [
+        "cross_slope",
+        "grade",
+        "friction_left",
+        "friction_right",
+        "lane_width_m",
+    ]
+    .iter()
+    .filter_map(|k| {
+        col(k).map(|c| {
+            (
+                c,
+                RawChannel {
+                    key: k.to_string(),
+                    loc: format!("column {} ({k})", c + 1),
+                    samples: Vec::new(),
+                },
+            )
         })
-        .collect();
+    })
+    .collect();
     let mut align = RawChannel {
         key: columns[align_col].clone(),
         loc: format!("column {} ({})", align_col + 1, columns[align_col]),
@@ -197,7 +254,12 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
                 format!("{}", cells.len()),
             ));
         }
-        let station_m = parse_number(cells[station_col], *line_no, station_col + 1, "a station in metres")?;
+        let station_m = parse_number(
+            cells[station_col],
+            *line_no,
+            station_col + 1,
+            "a station in metres",
+        )?;
         let cell = cells[align_col];
         let value = if cell.is_empty() {
             if kind == AlignmentKind::Curvature {
@@ -205,12 +267,21 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
             }
             None
         } else {
-            Some(parse_number(cell, *line_no, align_col + 1, "a number (empty radius = tangent)")?)
+            Some(parse_number(
+                cell,
+                *line_no,
+                align_col + 1,
+                "a number (empty radius = tangent)",
+            )?)
         };
         align.samples.push(RawSample {
             station_m,
             value,
-            loc: Loc::Csv { line: *line_no, station_col: station_col + 1, value_col: align_col + 1 },
+            loc: Loc::Csv {
+                line: *line_no,
+                station_col: station_col + 1,
+                value_col: align_col + 1,
+            },
         });
         for (c, ch) in channels.iter_mut() {
             let cell = cells[*c];
@@ -221,7 +292,11 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
             ch.samples.push(RawSample {
                 station_m,
                 value: Some(v),
-                loc: Loc::Csv { line: *line_no, station_col: station_col + 1, value_col: *c + 1 },
+                loc: Loc::Csv {
+                    line: *line_no,
+                    station_col: station_col + 1,
+                    value_col: *c + 1,
+                },
             });
         }
     }

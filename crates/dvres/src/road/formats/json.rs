@@ -37,7 +37,8 @@ fn found(v: &Value) -> String {
 }
 
 fn number(v: &Value, path: &str, expected: &str) -> Result<f64, RoadError> {
-    v.as_f64().ok_or_else(|| RoadError::invalid(path, expected, found(v)))
+    v.as_f64()
+        .ok_or_else(|| RoadError::invalid(path, expected, found(v)))
 }
 
 fn optional_speed(obj: &Map<String, Value>, key: &str) -> Result<Option<f64>, RoadError> {
@@ -47,7 +48,11 @@ fn optional_speed(obj: &Map<String, Value>, key: &str) -> Result<Option<f64>, Ro
             let path = format!("$.{key}");
             let x = number(v, &path, "a positive speed in km/h or null")?;
             if !(x.is_finite() && x > 0.0) {
-                return Err(RoadError::invalid(path, "a positive speed in km/h or null", found(v)));
+                return Err(RoadError::invalid(
+                    path,
+                    "a positive speed in km/h or null",
+                    found(v),
+                ));
             }
             Ok(Some(x))
         }
@@ -77,12 +82,24 @@ fn channel(key: &str, v: &Value, allow_null: bool) -> Result<RawChannel, RoadErr
             other => Some(number(
                 other,
                 &format!("{path}[{i}][1]"),
-                if allow_null { "a number or null" } else { "a number" },
+                if allow_null {
+                    "a number or null"
+                } else {
+                    "a number"
+                },
             )?),
         };
-        samples.push(RawSample { station_m, value, loc: Loc::Json { index: i } });
+        samples.push(RawSample {
+            station_m,
+            value,
+            loc: Loc::Json { index: i },
+        });
     }
-    Ok(RawChannel { key: key.to_string(), loc: path, samples })
+    Ok(RawChannel {
+        key: key.to_string(),
+        loc: path,
+        samples,
+    })
 }
 
 fn roughness(v: &Value) -> Result<ProfileInput, RoadError> {
@@ -91,13 +108,16 @@ fn roughness(v: &Value) -> Result<ProfileInput, RoadError> {
         Value::Object(o) => {
             let class = match o.get("iso8608_class") {
                 None => RoughnessClass::B,
-                Some(c) => c.as_str().and_then(RoughnessClass::from_letter).ok_or_else(|| {
-                    RoadError::invalid(
-                        "$.roughness.iso8608_class",
-                        "an ISO 8608 class letter \"A\" … \"H\"",
-                        found(c),
-                    )
-                })?,
+                Some(c) => c
+                    .as_str()
+                    .and_then(RoughnessClass::from_letter)
+                    .ok_or_else(|| {
+                        RoadError::invalid(
+                            "$.roughness.iso8608_class",
+                            "an ISO 8608 class letter \"A\" … \"H\"",
+                            found(c),
+                        )
+                    })?,
             };
             let seed = match o.get("seed") {
                 None | Some(Value::Null) => 0,
@@ -149,13 +169,21 @@ fn profile(v: &Value) -> Result<MeasuredProfile, RoadError> {
                 "nothing",
             ))
         }
-        Some(x) => number(x, "$.profile.spacing_m", "a positive sample spacing in metres")?,
+        Some(x) => number(
+            x,
+            "$.profile.spacing_m",
+            "a positive sample spacing in metres",
+        )?,
     };
     let source = match o.get("source") {
         None | Some(Value::Null) => "measured".to_string(),
         Some(Value::String(s)) => s.clone(),
         Some(other) => {
-            return Err(RoadError::invalid("$.profile.source", "a string such as \"APL\"", found(other)))
+            return Err(RoadError::invalid(
+                "$.profile.source",
+                "a string such as \"APL\"",
+                found(other),
+            ))
         }
     };
     let p = MeasuredProfile {
@@ -196,7 +224,11 @@ fn interpolation(v: &Value) -> Result<InterpolationParams, RoadError> {
     let shape_parameter_m = match o.get("shape_parameter_m") {
         None | Some(Value::Null) => None,
         Some(x) => {
-            let r = number(x, "$.interpolation.shape_parameter_m", "a positive length in metres or null")?;
+            let r = number(
+                x,
+                "$.interpolation.shape_parameter_m",
+                "a positive length in metres or null",
+            )?;
             if !(r.is_finite() && r > 0.0) {
                 return Err(RoadError::invalid(
                     "$.interpolation.shape_parameter_m",
@@ -207,7 +239,10 @@ fn interpolation(v: &Value) -> Result<InterpolationParams, RoadError> {
             Some(r)
         }
     };
-    Ok(InterpolationParams { method, shape_parameter_m })
+    Ok(InterpolationParams {
+        method,
+        shape_parameter_m,
+    })
 }
 
 /// Parses native road JSON into a validated [`RoadSpec`] and its warnings.
@@ -237,7 +272,10 @@ pub fn parse(bytes: &[u8]) -> Result<(RoadSpec, Vec<Warning>), RoadError> {
     };
     let alignment = match (obj.get("radius_m"), obj.get("curvature_per_m")) {
         (Some(r), None) => (AlignmentKind::Radius, channel("radius_m", r, true)?),
-        (None, Some(k)) => (AlignmentKind::Curvature, channel("curvature_per_m", k, true)?),
+        (None, Some(k)) => (
+            AlignmentKind::Curvature,
+            channel("curvature_per_m", k, true)?,
+        ),
         (Some(_), Some(_)) => {
             return Err(RoadError::invalid(
                 "$",

@@ -36,7 +36,11 @@ pub(crate) enum Loc {
     /// Element `index` of a JSON channel array.
     Json { index: usize },
     /// A CSV row: its line and the columns of the station and of the value (1-based).
-    Csv { line: usize, station_col: usize, value_col: usize },
+    Csv {
+        line: usize,
+        station_col: usize,
+        value_col: usize,
+    },
     /// Element `index` of a programmatic channel.
     Index { index: usize },
 }
@@ -68,8 +72,19 @@ impl RawChannel {
     fn loc_of(&self, i: usize, component: usize) -> String {
         match self.samples[i].loc {
             Loc::Json { index } => format!("$.{}[{index}][{component}]", self.key),
-            Loc::Csv { line, station_col, value_col } => {
-                format!("line {line}, column {}", if component == 0 { station_col } else { value_col })
+            Loc::Csv {
+                line,
+                station_col,
+                value_col,
+            } => {
+                format!(
+                    "line {line}, column {}",
+                    if component == 0 {
+                        station_col
+                    } else {
+                        value_col
+                    }
+                )
             }
             Loc::Index { index } => format!("{}[{index}][{component}]", self.key),
         }
@@ -137,7 +152,10 @@ struct WarnOnce {
 
 impl WarnOnce {
     fn new() -> Self {
-        Self { first: None, more: 0 }
+        Self {
+            first: None,
+            more: 0,
+        }
     }
     fn hit(&mut self, loc: impl FnOnce() -> String, msg: impl FnOnce() -> String) {
         if self.first.is_none() {
@@ -229,12 +247,26 @@ fn numeric_channel(
         let v = match s.value {
             Some(v) if v.is_finite() => v,
             Some(v) => {
-                return Err(RoadError::invalid(ch.value_loc(i), legal_text, format!("{v}")))
+                return Err(RoadError::invalid(
+                    ch.value_loc(i),
+                    legal_text,
+                    format!("{v}"),
+                ))
             }
-            None => return Err(RoadError::invalid(ch.value_loc(i), legal_text, "null / empty")),
+            None => {
+                return Err(RoadError::invalid(
+                    ch.value_loc(i),
+                    legal_text,
+                    "null / empty",
+                ))
+            }
         };
         if v < legal.0 || v > legal.1 {
-            return Err(RoadError::invalid(ch.value_loc(i), legal_text, format!("{v}")));
+            return Err(RoadError::invalid(
+                ch.value_loc(i),
+                legal_text,
+                format!("{v}"),
+            ));
         }
         if let Some((limit, what)) = warn_abs {
             if v.abs() > limit {
@@ -304,7 +336,10 @@ pub(crate) fn validate(raw: RawRoad) -> Result<(RoadSpec, Vec<Warning>), RoadErr
         ch.clone().ok_or_else(|| {
             RoadError::invalid(
                 &raw.root_loc,
-                format!("a {key} {} of [station_m, value] samples covering the road", raw.field_word),
+                format!(
+                    "a {key} {} of [station_m, value] samples covering the road",
+                    raw.field_word
+                ),
                 "none",
             )
         })
@@ -397,7 +432,10 @@ pub(crate) fn validate(raw: RawRoad) -> Result<(RoadSpec, Vec<Warning>), RoadErr
     }
     let spec = RoadSpec {
         name: raw.name.unwrap_or_else(|| {
-            warnings.push(Warning::new(&raw.root_loc, "no name: the road is called \"unnamed road\""));
+            warnings.push(Warning::new(
+                &raw.root_loc,
+                "no name: the road is called \"unnamed road\"",
+            ));
             "unnamed road".to_string()
         }),
         design_speed_kmh: raw.design_speed_kmh,
@@ -421,8 +459,13 @@ pub(crate) fn validate_spec(spec: &RoadSpec) -> Result<(RoadSpec, Vec<Warning>),
         design_speed_kmh: spec.design_speed_kmh,
         posted_speed_kmh: spec.posted_speed_kmh,
         lane_width: match &spec.lane_width_m {
-            LaneWidth::Constant(v) => RawLaneWidth::Constant { value: *v, loc: "lane_width_m".into() },
-            LaneWidth::Channel(c) => RawLaneWidth::Channel(RawChannel::from_pairs("lane_width_m", c)),
+            LaneWidth::Constant(v) => RawLaneWidth::Constant {
+                value: *v,
+                loc: "lane_width_m".into(),
+            },
+            LaneWidth::Channel(c) => {
+                RawLaneWidth::Channel(RawChannel::from_pairs("lane_width_m", c))
+            }
         },
         alignment: (
             AlignmentKind::Curvature,
@@ -431,7 +474,10 @@ pub(crate) fn validate_spec(spec: &RoadSpec) -> Result<(RoadSpec, Vec<Warning>),
         cross_slope: Some(RawChannel::from_pairs("cross_slope", &spec.cross_slope)),
         grade: Some(RawChannel::from_pairs("grade", &spec.grade)),
         friction_left: Some(RawChannel::from_pairs("friction_left", &spec.friction_left)),
-        friction_right: Some(RawChannel::from_pairs("friction_right", &spec.friction_right)),
+        friction_right: Some(RawChannel::from_pairs(
+            "friction_right",
+            &spec.friction_right,
+        )),
         profile: spec.profile.clone(),
         interpolation: spec.interpolation,
         root_loc: "road".into(),
