@@ -17,9 +17,15 @@ fn vehicles_lists_the_five_builtin_classes() {
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     for id in ["sedan", "suv", "bus", "truck", "heavy_duty"] {
-        assert!(text.lines().any(|l| l.starts_with(id)), "{id} missing in\n{text}");
+        assert!(
+            text.lines().any(|l| l.starts_with(id)),
+            "{id} missing in\n{text}"
+        );
     }
-    let json = Command::new(BIN).args(["vehicles", "--format", "json"]).output().expect("runs");
+    let json = Command::new(BIN)
+        .args(["vehicles", "--format", "json"])
+        .output()
+        .expect("runs");
     let v: serde_json::Value = serde_json::from_slice(&json.stdout).expect("json");
     assert_eq!(v.as_array().map(|a| a.len()), Some(5));
 }
@@ -27,11 +33,25 @@ fn vehicles_lists_the_five_builtin_classes() {
 #[test]
 fn audit_of_g31_prints_a_json_report_with_the_suv_recommendation_and_a_summary() {
     let out = Command::new(BIN)
-        .args(["audit", &g31_path(), "--vehicles", "suv", "--conditions", "dry", "--format", "json"])
+        .args([
+            "audit",
+            &g31_path(),
+            "--vehicles",
+            "suv",
+            "--conditions",
+            "dry",
+            "--format",
+            "json",
+        ])
         .output()
         .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("report JSON on stdout");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("report JSON on stdout");
     let result = &report["curves"][0]["results"][0];
     assert_eq!(result["vehicle"], "suv");
     assert_eq!(result["condition"], "dry");
@@ -40,7 +60,10 @@ fn audit_of_g31_prints_a_json_report_with_the_suv_recommendation_and_a_summary()
     assert!(result["governing_criterion"].is_string());
     assert_eq!(report["assumptions"]["safety_margin"], 0.182);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("recommended") && stderr.contains("suv"), "summary table on stderr:\n{stderr}");
+    assert!(
+        stderr.contains("recommended") && stderr.contains("suv"),
+        "summary table on stderr:\n{stderr}"
+    );
 }
 
 #[test]
@@ -53,13 +76,26 @@ fn audit_accepts_a_vehicle_json_file_and_writes_csv_to_out() {
     std::fs::write(&vpath, serde_json::to_string(&params).expect("json")).expect("write");
     let out_path = dir.path().join("report.csv");
     let out = Command::new(BIN)
-        .args(["audit", &g31_path(), "--quiet", "--conditions", "dry", "--format", "csv", "--vehicles"])
+        .args([
+            "audit",
+            &g31_path(),
+            "--quiet",
+            "--conditions",
+            "dry",
+            "--format",
+            "csv",
+            "--vehicles",
+        ])
         .arg(&vpath)
         .arg("--out")
         .arg(&out_path)
         .output()
         .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let csv = std::fs::read_to_string(&out_path).expect("csv written");
     assert!(csv.lines().count() >= 2, "{csv}");
     assert!(csv.contains("my_sedan"), "{csv}");
@@ -68,8 +104,17 @@ fn audit_accepts_a_vehicle_json_file_and_writes_csv_to_out() {
 #[test]
 fn audit_with_an_unknown_vehicle_or_condition_exits_with_2() {
     for args in [["--vehicles", "tractor"], ["--conditions", "muddy"]] {
-        let out = Command::new(BIN).args(["audit", &g31_path()]).args(args).output().expect("runs");
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = Command::new(BIN)
+            .args(["audit", &g31_path()])
+            .args(args)
+            .output()
+            .expect("runs");
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
 }
 
@@ -78,15 +123,35 @@ fn simulate_writes_the_contract_telemetry_csv() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out_path = dir.path().join("telemetry.csv");
     let out = Command::new(BIN)
-        .args(["simulate", &g31_path(), "--vehicle", "suv", "--speed-kmh", "80", "--condition", "dry", "--out"])
+        .args([
+            "simulate",
+            &g31_path(),
+            "--vehicle",
+            "suv",
+            "--speed-kmh",
+            "80",
+            "--condition",
+            "dry",
+            "--out",
+        ])
         .arg(&out_path)
         .output()
         .expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let csv = std::fs::read_to_string(&out_path).expect("written");
     let header = csv.lines().next().expect("header");
-    assert!(header.starts_with("t_s,station_m,x_m,y_m,speed_mps,lateral_offset_m,ay_mps2"), "{header}");
-    assert!(header.contains("fy_n_1L") && header.contains("ltr_2"), "{header}");
+    assert!(
+        header.starts_with("t_s,station_m,x_m,y_m,speed_mps,lateral_offset_m,ay_mps2"),
+        "{header}"
+    );
+    assert!(
+        header.contains("fy_n_1L") && header.contains("ltr_2"),
+        "{header}"
+    );
     // One row per T = 0.01 s over ~700 m at 22.2 m/s: about 3150 rows.
     let rows = csv.lines().count() - 1;
     assert!(rows > 2500 && rows < 4000, "{rows} rows");

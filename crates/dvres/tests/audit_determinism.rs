@@ -17,7 +17,9 @@ fn two_curves() -> Road {
   "grade": [[0, 0.0], [750, 0.0]],
   "friction_left": [[0, 0.7], [750, 0.7]], "friction_right": [[0, 0.7], [750, 0.7]],
   "roughness": { "iso8608_class": "B", "seed": 3 }, "interpolation": { "method": "linear" } }"#;
-    import(json.as_bytes(), Some("application/json")).expect("road").road
+    import(json.as_bytes(), Some("application/json"))
+        .expect("road")
+        .road
 }
 
 fn plan() -> AuditPlan {
@@ -29,7 +31,10 @@ fn plan() -> AuditPlan {
 }
 
 fn report_json(road: &Road, threads: usize) -> (String, Progress) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
     let last = std::sync::Mutex::new(Progress::default());
     let progress = |p: Progress| {
         if let Ok(mut l) = last.lock() {
@@ -38,7 +43,9 @@ fn report_json(road: &Road, threads: usize) -> (String, Progress) {
             }
         }
     };
-    let report = pool.install(|| run_audit(road, &plan(), &progress, &AtomicBool::new(false))).expect("audit");
+    let report = pool
+        .install(|| run_audit(road, &plan(), &progress, &AtomicBool::new(false)))
+        .expect("audit");
     let p = *last.lock().expect("lock");
     (serde_json::to_string(&report).expect("json"), p)
 }
@@ -68,5 +75,9 @@ fn a_set_cancel_flag_stops_the_audit_with_cancelled() {
     let err = run_audit(&road, &plan(), &progress, &cancel).expect_err("cancelled");
     assert_eq!(err, AuditError::Cancelled);
     // Every cell checks the flag before each run: few runs happen after it is set.
-    assert!(runs.load(Ordering::Relaxed) < 12, "{} runs", runs.load(Ordering::Relaxed));
+    assert!(
+        runs.load(Ordering::Relaxed) < 12,
+        "{} runs",
+        runs.load(Ordering::Relaxed)
+    );
 }

@@ -30,23 +30,47 @@ fn long_arc_json() -> String {
 
 #[test]
 fn suv_friction_demand_on_a_500_m_arc_at_100_kmh_equals_v2_over_gr_minus_e_within_3_percent() {
-    let road = import(long_arc_json().as_bytes(), Some("application/json")).expect("road").road;
+    let road = import(long_arc_json().as_bytes(), Some("application/json"))
+        .expect("road")
+        .road;
     let curve = road.curves().first().expect("one curve").clone();
-    assert!((curve.min_radius_m - RADIUS_M).abs() < 1.0, "radius {}", curve.min_radius_m);
+    assert!(
+        (curve.min_radius_m - RADIUS_M).abs() < 1.0,
+        "radius {}",
+        curve.min_radius_m
+    );
     let suv = classes::builtin("suv").expect("suv");
     let surface = ConditionSurface::new(&road, Condition::Measured);
     let v = SPEED_KMH / 3.6;
-    let run = simulate_curve(&suv, &surface, &curve, SpeedMode::Constant { target_speed_mps: v }, v, &AuditOptions::default())
-        .expect("run");
+    let run = simulate_curve(
+        &suv,
+        &surface,
+        &curve,
+        SpeedMode::Constant {
+            target_speed_mps: v,
+        },
+        v,
+        &AuditOptions::default(),
+    )
+    .expect("run");
     let ev = evaluate_run(&run.telemetry, &surface, &curve, suv.width_m(), SPEED_KMH);
 
     let expected = v * v / (G_MPS2 * RADIUS_M) - SUPERELEVATION;
     let rel = (ev.friction_demand_mean - expected).abs() / expected;
-    assert!(rel < TOL_REL, "demand {:.4} vs v²/(gR) − e = {expected:.4} ({:.1} %)", ev.friction_demand_mean, 100.0 * rel);
+    assert!(
+        rel < TOL_REL,
+        "demand {:.4} vs v²/(gR) − e = {expected:.4} ({:.1} %)",
+        ev.friction_demand_mean,
+        100.0 * rel
+    );
 
     let alpha = SUPERELEVATION.atan();
     let f_lf = suv.mass_kg() * (v * v / RADIUS_M * alpha.cos() - G_MPS2 * alpha.sin());
     let rel_lf = (ev.metrics.f_lf_n - f_lf).abs() / f_lf;
-    assert!(rel_lf < TOL_REL, "F_lf {:.0} N vs {f_lf:.0} N", ev.metrics.f_lf_n);
+    assert!(
+        rel_lf < TOL_REL,
+        "F_lf {:.0} N vs {f_lf:.0} N",
+        ev.metrics.f_lf_n
+    );
     assert_eq!(ev.metrics.outcome, dvres::audit::Outcome::None);
 }

@@ -6,7 +6,9 @@
 
 use std::sync::atomic::AtomicBool;
 
-use dvres::audit::{audit_cell, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion, CurveResult};
+use dvres::audit::{
+    audit_cell, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion, CurveResult,
+};
 use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
@@ -27,14 +29,24 @@ const G31_JSON: &str = r#"{
 fn g31() -> Road {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../road-samples/g31.json");
     let text = std::fs::read(path).unwrap_or_else(|_| G31_JSON.as_bytes().to_vec());
-    import(&text, Some("application/json")).expect("G31 imports").road
+    import(&text, Some("application/json"))
+        .expect("G31 imports")
+        .road
 }
 
 fn cell(road: &Road, vehicle: &str, condition: Condition) -> CurveResult {
     let v = classes::builtin(vehicle).expect("built-in class");
     let curve = &road.curves()[0];
-    audit_cell(road, curve, &v, condition, &AuditOptions::default(), &|| {}, &AtomicBool::new(false))
-        .expect("audit runs")
+    audit_cell(
+        road,
+        curve,
+        &v,
+        condition,
+        &AuditOptions::default(),
+        &|| {},
+        &AtomicBool::new(false),
+    )
+    .expect("audit runs")
 }
 
 /// Seed 002 §4 finds 75 km/h; issue 4 accepts 70–80.
@@ -49,7 +61,11 @@ fn g31_suv_on_a_dry_road_gets_70_to_80_kmh_with_its_governing_criterion() {
     let road = g31();
     assert_eq!(road.curves().len(), 1, "G31 has one curve");
     let r = cell(&road, "suv", Condition::Dry);
-    assert!(G31_SUV_DRY_KMH.contains(&r.recommended_speed_kmh), "recommended {} km/h", r.recommended_speed_kmh);
+    assert!(
+        G31_SUV_DRY_KMH.contains(&r.recommended_speed_kmh),
+        "recommended {} km/h",
+        r.recommended_speed_kmh
+    );
     // The governing criterion's own limit sits within one rounding step above the recommendation.
     let governing_limit = match r.governing_criterion {
         Criterion::Comfort => r.limits.comfort_kmh,
@@ -58,7 +74,10 @@ fn g31_suv_on_a_dry_road_gets_70_to_80_kmh_with_its_governing_criterion() {
         Criterion::LaneDeparture => r.limits.lane_departure_kmh,
     }
     .expect("the governing criterion has a limit");
-    assert!(governing_limit >= r.recommended_speed_kmh && governing_limit < r.recommended_speed_kmh + 5.0 + 1.0);
+    assert!(
+        governing_limit >= r.recommended_speed_kmh
+            && governing_limit < r.recommended_speed_kmh + 5.0 + 1.0
+    );
     assert!(r.runs < 5 * MAX_RUNS_PER_LIMIT, "{} runs", r.runs);
     let posted = r.at_posted_speed.expect("posted 80 km/h run");
     assert_eq!(posted.speed_kmh, 80.0);
@@ -70,13 +89,24 @@ fn g31_suv_on_ice_gets_a_lower_speed_governed_by_side_friction() {
     let road = g31();
     let dry = cell(&road, "suv", Condition::Dry);
     let icy = cell(&road, "suv", Condition::Icy);
-    assert!(icy.recommended_speed_kmh < dry.recommended_speed_kmh, "icy {} vs dry {}", icy.recommended_speed_kmh, dry.recommended_speed_kmh);
+    assert!(
+        icy.recommended_speed_kmh < dry.recommended_speed_kmh,
+        "icy {} vs dry {}",
+        icy.recommended_speed_kmh,
+        dry.recommended_speed_kmh
+    );
     assert_eq!(icy.governing_criterion, Criterion::SideFriction);
     // Side friction = F_RMS margin below side slip: its limit lies below the side-slip speed.
-    let slip = icy.limits.side_slip_kmh.expect("slides on ice below 160 km/h");
+    let slip = icy
+        .limits
+        .side_slip_kmh
+        .expect("slides on ice below 160 km/h");
     let margin = icy.limits.side_friction_kmh.expect("a margin speed");
     assert!(margin < slip);
-    assert!(icy.advisory_needed, "posted 80 km/h on ice needs an advisory");
+    assert!(
+        icy.advisory_needed,
+        "posted 80 km/h on ice needs an advisory"
+    );
 }
 
 fn tracking_at_recommended_speed(vehicle: &str) {
@@ -86,9 +116,24 @@ fn tracking_at_recommended_speed(vehicle: &str) {
     let curve = &road.curves()[0];
     let surface = ConditionSurface::new(&road, Condition::Dry);
     let speed = r.recommended_speed_kmh / 3.6;
-    let run = simulate_curve(&v, &surface, curve, SpeedMode::Constant { target_speed_mps: speed }, speed, &AuditOptions::default())
-        .expect("run");
-    let ev = dvres::audit::evaluate_run(&run.telemetry, &surface, curve, v.width_m(), r.recommended_speed_kmh);
+    let run = simulate_curve(
+        &v,
+        &surface,
+        curve,
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+        speed,
+        &AuditOptions::default(),
+    )
+    .expect("run");
+    let ev = dvres::audit::evaluate_run(
+        &run.telemetry,
+        &surface,
+        curve,
+        v.width_m(),
+        r.recommended_speed_kmh,
+    );
     assert!(
         ev.metrics.lateral_deviation_max_m < TRACKING_TOL_M,
         "{vehicle} at {} km/h deviates {:.3} m",

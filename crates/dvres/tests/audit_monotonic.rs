@@ -19,16 +19,26 @@ fn curve_road(r: f64, e: f64, mu: f64) -> Road {
   "friction_left": [[0, {mu}], [650, {mu}]], "friction_right": [[0, {mu}], [650, {mu}]],
   "roughness": null, "interpolation": {{ "method": "linear" }} }}"#
     );
-    import(json.as_bytes(), Some("application/json")).expect("synthetic road").road
+    import(json.as_bytes(), Some("application/json"))
+        .expect("synthetic road")
+        .road
 }
 
 fn recommended_kmh(r: f64, e: f64, mu: f64) -> f64 {
     let road = curve_road(r, e, mu);
     let suv = classes::builtin("suv").expect("suv");
     let curve = road.curves().first().expect("a curve");
-    audit_cell(&road, curve, &suv, Condition::Measured, &AuditOptions::default(), &|| {}, &AtomicBool::new(false))
-        .expect("audit")
-        .recommended_speed_kmh
+    audit_cell(
+        &road,
+        curve,
+        &suv,
+        Condition::Measured,
+        &AuditOptions::default(),
+        &|| {},
+        &AtomicBool::new(false),
+    )
+    .expect("audit")
+    .recommended_speed_kmh
 }
 
 proptest! {

@@ -6,8 +6,8 @@ use std::sync::atomic::AtomicBool;
 
 use dvres::audit::limits::{find_limit, RunCache, SearchBounds, Verdict};
 use dvres::audit::{
-    audit_cell, evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion, CurveResult, Outcome,
-    RunEvaluation,
+    audit_cell, evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion,
+    CurveResult, Outcome, RunEvaluation,
 };
 use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
@@ -20,16 +20,27 @@ fn sharp_curve() -> Road {
   "grade": [[0, 0.0], [600, 0.0]],
   "friction_left": [[0, 0.8], [600, 0.8]], "friction_right": [[0, 0.8], [600, 0.8]],
   "roughness": null, "interpolation": { "method": "linear" } }"#;
-    import(json.as_bytes(), Some("application/json")).expect("road").road
+    import(json.as_bytes(), Some("application/json"))
+        .expect("road")
+        .road
 }
 
 fn cell(road: &Road, vehicle: &str, condition: Condition) -> CurveResult {
     let v = classes::builtin(vehicle).expect("class");
-    audit_cell(road, &road.curves()[0], &v, condition, &AuditOptions::default(), &|| {}, &AtomicBool::new(false))
-        .expect("audit runs")
+    audit_cell(
+        road,
+        &road.curves()[0],
+        &v,
+        condition,
+        &AuditOptions::default(),
+        &|| {},
+        &AtomicBool::new(false),
+    )
+    .expect("audit runs")
 }
 
-/// Search of the rollover criterion alone (LTR of the vehicle or any axle ≥ 0.8, seed 003),
+/// Search of the rollover criterion alone (0.2 s-averaged LTR of the vehicle or any axle
+/// ≥ 0.8, seed 003),
 /// from 20 km/h up to the class's top speed: `None` when it is not reached.
 fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
     let v = classes::builtin(vehicle).expect("class");
@@ -38,16 +49,34 @@ fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
     let options = AuditOptions::default();
     let mut cache = RunCache::new(|speed_kmh: f64| {
         let mps = speed_kmh / 3.6;
-        simulate_curve(&v, &surface, &curve, SpeedMode::Constant { target_speed_mps: mps }, mps, &options)
-            .map(|run| evaluate_run(&run.telemetry, &surface, &curve, v.width_m(), speed_kmh))
+        simulate_curve(
+            &v,
+            &surface,
+            &curve,
+            SpeedMode::Constant {
+                target_speed_mps: mps,
+            },
+            mps,
+            &options,
+        )
+        .map(|run| evaluate_run(&run.telemetry, &surface, &curve, v.width_m(), speed_kmh))
     });
     let verdict = |_: f64, ev: &RunEvaluation| {
-        let ltr = ev.metrics.ltr_max_per_axle.iter().copied().fold(ev.metrics.ltr_max, f64::max);
-        Verdict { fails: ltr >= LTR_LIMIT || ev.metrics.outcome == Outcome::Rollover, margin: ltr - LTR_LIMIT }
+        let ltr = ev.rollover_ltr;
+        Verdict {
+            fails: ltr >= LTR_LIMIT || ev.metrics.outcome == Outcome::Rollover,
+            margin: ltr - LTR_LIMIT,
+        }
     };
     let top = (v.max_speed_mps() * 3.6).min(160.0);
-    let bounds = SearchBounds { min_kmh: 20.0, max_kmh: top, tolerance_kmh: 1.0 };
-    find_limit(&mut cache, &verdict, 50.0, bounds).expect("runs").fail_kmh
+    let bounds = SearchBounds {
+        min_kmh: 20.0,
+        max_kmh: top,
+        tolerance_kmh: 1.0,
+    };
+    find_limit(&mut cache, &verdict, 50.0, bounds)
+        .expect("runs")
+        .fail_kmh
 }
 
 /// Seed 003's critical LTR.
@@ -60,7 +89,8 @@ fn heavy_duty_and_truck_reach_the_rollover_criterion_at_lower_speeds_than_sedan_
         .into_iter()
         .map(|v| v.unwrap_or(f64::INFINITY))
         .fold(f64::INFINITY, f64::min);
-    let heavy = rollover_kmh(&road, "heavy_duty").expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
+    let heavy = rollover_kmh(&road, "heavy_duty")
+        .expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
     let truck = rollover_kmh(&road, "truck").expect("the loaded truck reaches LTR 0.8");
     assert!(heavy < cars, "heavy_duty {heavy} vs cars {cars}");
     assert!(truck < cars, "truck {truck} vs cars {cars}");
@@ -72,8 +102,17 @@ fn run_at(road: &Road, vehicle: &str, speed_kmh: f64) -> RunEvaluation {
     let curve = &road.curves()[0];
     let surface = ConditionSurface::new(road, Condition::Dry);
     let mps = speed_kmh / 3.6;
-    let run = simulate_curve(&v, &surface, curve, SpeedMode::Constant { target_speed_mps: mps }, mps, &AuditOptions::default())
-        .expect("run");
+    let run = simulate_curve(
+        &v,
+        &surface,
+        curve,
+        SpeedMode::Constant {
+            target_speed_mps: mps,
+        },
+        mps,
+        &AuditOptions::default(),
+    )
+    .expect("run");
     evaluate_run(&run.telemetry, &surface, curve, v.width_m(), speed_kmh)
 }
 
@@ -82,7 +121,10 @@ fn bus_transfers_more_load_than_the_cars_at_the_posted_speed() {
     let road = sharp_curve();
     let ltr = |v: &str| run_at(&road, v, 50.0).metrics.ltr_max;
     let (bus, sedan, suv) = (ltr("bus"), ltr("sedan"), ltr("suv"));
-    assert!(bus > sedan && bus > suv, "LTR at 50 km/h: bus {bus:.3}, sedan {sedan:.3}, suv {suv:.3}");
+    assert!(
+        bus > sedan && bus > suv,
+        "LTR at 50 km/h: bus {bus:.3}, sedan {sedan:.3}, suv {suv:.3}"
+    );
 }
 
 #[test]

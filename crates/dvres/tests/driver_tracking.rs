@@ -22,7 +22,12 @@ const ROAD_LENGTH_M: f64 = 2000.0;
 
 impl SpiralArcRoad {
     fn new(tangent_m: f64, spiral_m: f64, kappa_per_m: f64) -> Self {
-        let mut r = Self { tangent_m, spiral_m, kappa_per_m, table: Vec::new() };
+        let mut r = Self {
+            tangent_m,
+            spiral_m,
+            kappa_per_m,
+            table: Vec::new(),
+        };
         let (mut x, mut y, mut h) = (0.0, 0.0, 0.0);
         let n = (ROAD_LENGTH_M / TABLE_STEP_M) as usize;
         for i in 0..=n {
@@ -52,7 +57,11 @@ impl SpiralArcRoad {
         let i = ((s / TABLE_STEP_M) as usize).min(self.table.len() - 2);
         let f = s / TABLE_STEP_M - i as f64;
         let (a, b) = (self.table[i], self.table[i + 1]);
-        (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1), a.2 + f * (b.2 - a.2))
+        (
+            a.0 + f * (b.0 - a.0),
+            a.1 + f * (b.1 - a.1),
+            a.2 + f * (b.2 - a.2),
+        )
     }
     fn project(&self, x: f64, y: f64, hint: f64) -> (f64, f64) {
         let mut s = hint;
@@ -90,7 +99,13 @@ impl Surface for SpiralArcRoad {
     }
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
         let (s, d) = self.project(x_m, y_m, station_hint_m);
-        SurfacePoint { station_m: s, lateral_offset_m: d, height_m: 0.0, normal_world: Vector3::z(), friction: 1.0 }
+        SurfacePoint {
+            station_m: s,
+            lateral_offset_m: d,
+            height_m: 0.0,
+            normal_world: Vector3::z(),
+            friction: 1.0,
+        }
     }
 }
 
@@ -106,7 +121,15 @@ struct Bicycle {
     ratio: f64,
 }
 
-const BIKE: Bicycle = Bicycle { m: 1900.0, iz: 3200.0, a: 1.2, b: 1.7, cf: 100_000.0, cr: 120_000.0, ratio: 16.3 };
+const BIKE: Bicycle = Bicycle {
+    m: 1900.0,
+    iz: 3200.0,
+    a: 1.2,
+    b: 1.7,
+    cf: 100_000.0,
+    cr: 120_000.0,
+    ratio: 16.3,
+};
 
 impl Bicycle {
     /// Understeer gradient (m/L)(b/Cf − a/Cr), rad/(m/s²).
@@ -117,7 +140,13 @@ impl Bicycle {
 
 /// Drives `driver` along `road` at constant `speed` from station 0 with an initial offset;
 /// returns the largest |offset| after `settle_m` and the largest |offset| on the arc's last 200 m.
-fn drive(road: &SpiralArcRoad, driver: &mut dyn Controller, speed: f64, offset0: f64, settle_m: f64) -> (f64, f64) {
+fn drive(
+    road: &SpiralArcRoad,
+    driver: &mut dyn Controller,
+    speed: f64,
+    offset0: f64,
+    settle_m: f64,
+) -> (f64, f64) {
     drive_traced(road, driver, speed, offset0, settle_m, &mut Vec::new())
 }
 
@@ -207,8 +236,14 @@ const STEADY_TOL_M: f64 = 0.1;
 fn preview_driver_follows_a_spiral_into_a_250_m_arc_at_90_kmh_within_a_few_decimetres() {
     let road = SpiralArcRoad::new(300.0, 80.0, 1.0 / 250.0);
     let speed = 25.0;
-    let mut d = PreviewDriver::new(driver_vehicle(), DriverParams::default(), SpeedMode::Constant { target_speed_mps: speed })
-        .expect("valid");
+    let mut d = PreviewDriver::new(
+        driver_vehicle(),
+        DriverParams::default(),
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+    )
+    .expect("valid");
     let (dev, steady) = drive(&road, &mut d, speed, 0.0, 0.0);
     assert!(dev < TRACKING_TOL_M, "max deviation {dev:.3} m");
     assert!(steady < STEADY_TOL_M, "steady offset {steady:.3} m");
@@ -218,8 +253,14 @@ fn preview_driver_follows_a_spiral_into_a_250_m_arc_at_90_kmh_within_a_few_decim
 fn preview_driver_recovers_from_a_one_metre_offset_without_overshooting_the_lane() {
     let road = SpiralArcRoad::new(600.0, 80.0, 1.0 / 400.0);
     let speed = 30.0;
-    let mut d = PreviewDriver::new(driver_vehicle(), DriverParams::default(), SpeedMode::Constant { target_speed_mps: speed })
-        .expect("valid");
+    let mut d = PreviewDriver::new(
+        driver_vehicle(),
+        DriverParams::default(),
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+    )
+    .expect("valid");
     let (dev, steady) = drive(&road, &mut d, speed, 1.0, 200.0);
     assert!(dev < TRACKING_TOL_M, "deviation after 200 m {dev:.3} m");
     assert!(steady < STEADY_TOL_M, "steady offset {steady:.3} m");
@@ -232,8 +273,18 @@ const MISJUDGED_TOL_M: f64 = 0.5;
 fn preview_driver_that_misjudges_understeer_by_half_still_centres_on_the_arc_by_its_integral() {
     let road = SpiralArcRoad::new(300.0, 60.0, 1.0 / 200.0);
     let speed = 22.0;
-    let dv = DriverVehicle { understeer_gradient_rad_per_mps2: 0.5 * BIKE.understeer(), ..driver_vehicle() };
-    let mut d = PreviewDriver::new(dv, DriverParams::default(), SpeedMode::Constant { target_speed_mps: speed }).expect("valid");
+    let dv = DriverVehicle {
+        understeer_gradient_rad_per_mps2: 0.5 * BIKE.understeer(),
+        ..driver_vehicle()
+    };
+    let mut d = PreviewDriver::new(
+        dv,
+        DriverParams::default(),
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+    )
+    .expect("valid");
     let (dev, steady) = drive(&road, &mut d, speed, 0.0, 0.0);
     assert!(dev < MISJUDGED_TOL_M, "max deviation {dev:.3} m");
     assert!(steady < STEADY_TOL_M, "steady offset {steady:.3} m");
@@ -243,8 +294,14 @@ fn preview_driver_that_misjudges_understeer_by_half_still_centres_on_the_arc_by_
 fn preview_driver_holds_a_sharp_120_m_arc_at_65_kmh() {
     let road = SpiralArcRoad::new(300.0, 60.0, 1.0 / 120.0);
     let speed = 18.0;
-    let mut d = PreviewDriver::new(driver_vehicle(), DriverParams::default(), SpeedMode::Constant { target_speed_mps: speed })
-        .expect("valid");
+    let mut d = PreviewDriver::new(
+        driver_vehicle(),
+        DriverParams::default(),
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+    )
+    .expect("valid");
     let (dev, steady) = drive(&road, &mut d, speed, 0.0, 0.0);
     assert!(dev < TRACKING_TOL_M, "max deviation {dev:.3} m");
     assert!(steady < STEADY_TOL_M, "steady offset {steady:.3} m");
@@ -254,8 +311,18 @@ fn preview_driver_holds_a_sharp_120_m_arc_at_65_kmh() {
 fn super_twisting_lane_keeper_follows_the_same_curve_within_the_tracking_tolerance() {
     let road = SpiralArcRoad::new(300.0, 80.0, 1.0 / 250.0);
     let speed = 25.0;
-    let params = DriverParams { lateral: LateralLaw::SuperTwisting(SuperTwistingParams::default()), ..DriverParams::default() };
-    let mut d = PreviewDriver::new(driver_vehicle(), params, SpeedMode::Constant { target_speed_mps: speed }).expect("valid");
+    let params = DriverParams {
+        lateral: LateralLaw::SuperTwisting(SuperTwistingParams::default()),
+        ..DriverParams::default()
+    };
+    let mut d = PreviewDriver::new(
+        driver_vehicle(),
+        params,
+        SpeedMode::Constant {
+            target_speed_mps: speed,
+        },
+    )
+    .expect("valid");
     let (dev, steady) = drive(&road, &mut d, speed, 0.0, 0.0);
     assert!(dev < TRACKING_TOL_M, "max deviation {dev:.3} m");
     assert!(steady < STEADY_TOL_M, "steady offset {steady:.3} m");

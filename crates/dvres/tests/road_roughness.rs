@@ -9,9 +9,9 @@ use dvres::road::roughness::{
 
 /// Fitted G_d(n₀) of a 3 km generated profile vs the class mean (random-phase spectra:
 /// the Welch estimate over ~40 bands scatters by a few per cent).
-const TOL_GD_REL: f64 = 0.12;
+const TOL_GD_REL: f64 = 0.06;
 /// IRI of a 10 km generated profile vs the Gaussian prediction from the spectrum.
-const TOL_IRI_REL: f64 = 0.06;
+const TOL_IRI_REL: f64 = 0.03;
 
 #[test]
 fn generated_profiles_have_the_psd_of_their_class() {

@@ -41,7 +41,12 @@ pub fn aashto_side_friction(speed_kmh: f64) -> f64 {
 /// f = (1 − δ)·μ: `superelevation` toward the inside, `radius_m` unsigned, `friction` μ,
 /// `safety_margin` δ. `None` when the curve is a tangent (radius not finite) or e + f ≤ 0.
 /// The "127" is 3.6²·g; the exact g is used.
-pub fn point_mass_speed_kmh(radius_m: f64, superelevation: f64, friction: f64, safety_margin: f64) -> Option<f64> {
+pub fn point_mass_speed_kmh(
+    radius_m: f64,
+    superelevation: f64,
+    friction: f64,
+    safety_margin: f64,
+) -> Option<f64> {
     let f = (1.0 - safety_margin) * friction;
     let demand = superelevation + f;
     if !radius_m.is_finite() || radius_m <= 0.0 || demand <= 0.0 {
@@ -60,7 +65,8 @@ pub fn point_mass_friction_demand(speed_kmh: f64, radius_m: f64, superelevation:
 /// The speed at which the point-mass friction demand meets the AASHTO factor, km/h
 /// (the comfort limit in closed form), found by bisection on 5–250 km/h.
 pub fn point_mass_comfort_speed_kmh(radius_m: f64, superelevation: f64) -> Option<f64> {
-    let excess = |v: f64| point_mass_friction_demand(v, radius_m, superelevation) - aashto_side_friction(v);
+    let excess =
+        |v: f64| point_mass_friction_demand(v, radius_m, superelevation) - aashto_side_friction(v);
     let (mut lo, mut hi) = (5.0, 250.0);
     if !radius_m.is_finite() || excess(lo) > 0.0 || excess(hi) < 0.0 {
         return None;

@@ -24,8 +24,13 @@ pub enum Condition {
 
 impl Condition {
     /// Every condition, in report order.
-    pub const ALL: [Condition; 5] =
-        [Condition::Measured, Condition::Dry, Condition::Wet, Condition::Slippery, Condition::Icy];
+    pub const ALL: [Condition; 5] = [
+        Condition::Measured,
+        Condition::Dry,
+        Condition::Wet,
+        Condition::Slippery,
+        Condition::Icy,
+    ];
 
     /// The friction coefficient the condition imposes, `None` for `measured`.
     pub fn friction(self) -> Option<f64> {
@@ -76,7 +81,10 @@ pub struct ConditionSurface<'a> {
 impl<'a> ConditionSurface<'a> {
     /// `inner` under `condition`.
     pub fn new(inner: &'a dyn Surface, condition: Condition) -> Self {
-        Self { inner, friction: condition.friction() }
+        Self {
+            inner,
+            friction: condition.friction(),
+        }
     }
 
     /// `inner` with one friction coefficient everywhere (`None` keeps the road's own).

@@ -46,7 +46,10 @@ fn speed_of(k: i64) -> f64 {
 impl<'f, E> RunCache<'f, E> {
     /// A cache over `run`: target speed (km/h) → evaluated closed-loop run.
     pub fn new(run: impl FnMut(f64) -> Result<RunEvaluation, E> + 'f) -> Self {
-        Self { run: Box::new(run), runs: BTreeMap::new() }
+        Self {
+            run: Box::new(run),
+            runs: BTreeMap::new(),
+        }
     }
 
     /// The run at `speed_kmh` (rounded to the grid), simulated on first use.
@@ -142,7 +145,10 @@ pub fn find_limit<E>(
     while fail.is_none() {
         let Some((p, _)) = pass else { break };
         if p >= hi - 1e-9 {
-            return Ok(LimitSearch { pass_kmh: Some(p), fail_kmh: None });
+            return Ok(LimitSearch {
+                pass_kmh: Some(p),
+                fail_kmh: None,
+            });
         }
         let v = snap((p + step).min(hi));
         let vd = eval(cache, v)?;
@@ -156,7 +162,10 @@ pub fn find_limit<E>(
     while pass.is_none() {
         let Some((f, _)) = fail else { break };
         if f <= lo + 1e-9 {
-            return Ok(LimitSearch { pass_kmh: None, fail_kmh: Some(f) });
+            return Ok(LimitSearch {
+                pass_kmh: None,
+                fail_kmh: Some(f),
+            });
         }
         let v = snap((f - step).max(lo));
         let vd = eval(cache, v)?;
@@ -171,9 +180,15 @@ pub fn find_limit<E>(
         // Neither known (empty range): evaluate the lower bound and report it.
         let vd = eval(cache, lo)?;
         return Ok(if vd.fails {
-            LimitSearch { pass_kmh: None, fail_kmh: Some(lo) }
+            LimitSearch {
+                pass_kmh: None,
+                fail_kmh: Some(lo),
+            }
         } else {
-            LimitSearch { pass_kmh: Some(lo), fail_kmh: None }
+            LimitSearch {
+                pass_kmh: Some(lo),
+                fail_kmh: None,
+            }
         });
     };
     // 3. Close the bracket: secant on the margin, ±0.45·tol around the root estimate.
@@ -217,7 +232,10 @@ pub fn find_limit<E>(
         }
         width_before = width;
     }
-    Ok(LimitSearch { pass_kmh: Some(p.0), fail_kmh: Some(f.0) })
+    Ok(LimitSearch {
+        pass_kmh: Some(p.0),
+        fail_kmh: Some(f.0),
+    })
 }
 
 #[cfg(test)]
@@ -229,7 +247,13 @@ pub(crate) mod tests {
 
     /// A point-mass "run" on a curve of radius `r`, superelevation `e`, friction `mu`,
     /// with an LTR of `ltr_per_g` per g of net lateral acceleration.
-    pub(crate) fn point_mass_run(speed_kmh: f64, r: f64, e: f64, mu: f64, ltr_per_g: f64) -> RunEvaluation {
+    pub(crate) fn point_mass_run(
+        speed_kmh: f64,
+        r: f64,
+        e: f64,
+        mu: f64,
+        ltr_per_g: f64,
+    ) -> RunEvaluation {
         let v = speed_kmh / 3.6;
         let demand = v * v / (G_MPS2 * r) - e;
         let util = demand.abs() / mu;
@@ -262,12 +286,17 @@ pub(crate) mod tests {
             },
             friction_demand_mean: demand,
             at_friction_limit: util >= 0.98,
+            rollover_ltr: ltr,
             rows: 100,
             termination: Termination::EndReached,
         }
     }
 
-    const BOUNDS: SearchBounds = SearchBounds { min_kmh: 10.0, max_kmh: 160.0, tolerance_kmh: 1.0 };
+    const BOUNDS: SearchBounds = SearchBounds {
+        min_kmh: 10.0,
+        max_kmh: 160.0,
+        tolerance_kmh: 1.0,
+    };
     /// Runs one limit search may take (issue 4: under 12).
     const MAX_RUNS_PER_LIMIT: u32 = 12;
 
@@ -278,7 +307,10 @@ pub(crate) mod tests {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 5.0, ltr_per_g)));
         // Analytic: ltr = 2·(v²/gR − e) = 0.8 → v = √(gR(0.4 + e)).
         let exact = ((0.4 + e) * G_MPS2 * r).sqrt() * 3.6;
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= 0.8, margin: ev.metrics.ltr_max - 0.8 };
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
+            fails: ev.metrics.ltr_max >= 0.8,
+            margin: ev.metrics.ltr_max - 0.8,
+        };
         let s = find_limit(&mut cache, &verdict, 0.7 * exact, BOUNDS).expect("runs");
         let (p, f) = (s.pass_kmh.expect("a pass"), s.fail_kmh.expect("a fail"));
         assert!(f - p <= 1.0 + 1e-9, "bracket {p}–{f}");
@@ -289,7 +321,10 @@ pub(crate) mod tests {
     #[test]
     fn limit_search_reports_no_failure_up_to_the_top_speed_as_none() {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 5000.0, 0.02, 1.0, 1.0)));
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= 0.8, margin: ev.metrics.ltr_max - 0.8 };
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
+            fails: ev.metrics.ltr_max >= 0.8,
+            margin: ev.metrics.ltr_max - 0.8,
+        };
         let s = find_limit(&mut cache, &verdict, 100.0, BOUNDS).expect("runs");
         assert_eq!(s.fail_kmh, None);
         assert_eq!(s.pass_kmh, Some(160.0));
@@ -298,7 +333,10 @@ pub(crate) mod tests {
     #[test]
     fn limit_search_reports_a_failure_at_the_lowest_speed_with_no_pass() {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 10.0, -0.5, 0.1, 1.0)));
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.friction_utilisation_max >= 0.98, margin: 1.0 };
+        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
+            fails: ev.metrics.friction_utilisation_max >= 0.98,
+            margin: 1.0,
+        };
         let s = find_limit(&mut cache, &verdict, 50.0, BOUNDS).expect("runs");
         assert_eq!(s.pass_kmh, None);
         assert_eq!(s.fail_kmh, Some(10.0));
@@ -308,11 +346,20 @@ pub(crate) mod tests {
     fn limit_search_reuses_cached_runs_of_earlier_criteria() {
         let (r, e) = (300.0, 0.05);
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 0.8, 1.5)));
-        let ltr = |lim: f64| move |_: f64, ev: &RunEvaluation| Verdict { fails: ev.metrics.ltr_max >= lim, margin: ev.metrics.ltr_max - lim };
+        let ltr = |lim: f64| {
+            move |_: f64, ev: &RunEvaluation| Verdict {
+                fails: ev.metrics.ltr_max >= lim,
+                margin: ev.metrics.ltr_max - lim,
+            }
+        };
         let first = find_limit(&mut cache, &ltr(0.5), 100.0, BOUNDS).expect("runs");
         let runs_first = cache.runs();
         let again = find_limit(&mut cache, &ltr(0.5), 100.0, BOUNDS).expect("runs");
         assert_eq!(first, again);
-        assert_eq!(cache.runs(), runs_first, "a repeated search must not simulate again");
+        assert_eq!(
+            cache.runs(),
+            runs_first,
+            "a repeated search must not simulate again"
+        );
     }
 }

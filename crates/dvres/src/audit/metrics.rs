@@ -37,6 +37,10 @@ pub const SLIP_UTILISATION: f64 = 0.98;
 pub const AXLE_SATURATION: f64 = 0.95;
 /// How long a tire or axle must stay at its limit to count as side slip, s.
 pub const SLIP_HOLD_S: f64 = 0.1;
+/// Averaging window of the LTR the rollover criterion uses, s: long enough to average out
+/// wheel hop on a rough road (10–15 Hz) — a wheel unloading over a bump is not a rollover —
+/// short against the body's roll mode (1–2 Hz).
+pub const ROLLOVER_LTR_WINDOW_S: f64 = 0.2;
 
 /// A run's metrics plus what the audit's criteria need beyond the report fields.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +53,9 @@ pub struct RunEvaluation {
     /// True when a tire or an axle reached its friction limit (the `slight_side_slip` test
     /// of the module docs), whatever the worse outcome that followed.
     pub at_friction_limit: bool,
+    /// Largest |LTR| of the whole vehicle or of any axle after a centred moving average over
+    /// [`ROLLOVER_LTR_WINDOW_S`]: what the rollover criterion compares with `ltr_limit`.
+    pub rollover_ltr: f64,
     /// Rows in the window.
     pub rows: usize,
     /// How the run ended.
@@ -65,6 +72,22 @@ fn longest_run(flags: impl Iterator<Item = bool>) -> usize {
         } else {
             cur = 0;
         }
+    }
+    best
+}
+
+/// Largest |centred moving average| of `signal` over `rows`, `half` rows either side.
+fn smoothed_max_abs(signal: &[f64], rows: &[usize], half: usize) -> f64 {
+    let (Some(&first), Some(&last)) = (rows.first(), rows.last()) else {
+        return 0.0;
+    };
+    let n = signal.len();
+    let mut best: f64 = 0.0;
+    for i in first..=last.min(n.saturating_sub(1)) {
+        let a = i.saturating_sub(half);
+        let b = (i + half).min(n - 1);
+        let mean = signal[a..=b].iter().sum::<f64>() / (b - a + 1) as f64;
+        best = best.max(mean.abs());
     }
     best
 }
@@ -98,9 +121,17 @@ pub fn evaluate_run(
         Direction::Right => -1.0,
     };
     let rows: Vec<usize> = (0..tel.len())
-        .filter(|&i| tel.station_m[i] >= curve.start_station_m && tel.station_m[i] <= curve.end_station_m)
+        .filter(|&i| {
+            tel.station_m[i] >= curve.start_station_m && tel.station_m[i] <= curve.end_station_m
+        })
         .collect();
-    let period = tel.t_s.windows(2).next().map(|w| w[1] - w[0]).filter(|p| *p > 0.0).unwrap_or(TELEMETRY_PERIOD_S);
+    let period = tel
+        .t_s
+        .windows(2)
+        .next()
+        .map(|w| w[1] - w[0])
+        .filter(|p| *p > 0.0)
+        .unwrap_or(TELEMETRY_PERIOD_S);
     let hold_rows = |s: f64| ((s / period).round() as usize).max(1);
 
     let total_fy: Vec<f64> = rows.iter().map(|&i| inside * tel.total_fy_n(i)).collect();
@@ -115,7 +146,8 @@ pub fn evaluate_run(
         let e_inside = c.cross_slope * inside;
         let alpha = e_inside.atan();
         let v = tel.speed_mps[i];
-        let lf = tel.mass_kg * (v * v * c.curvature_per_m.abs() * alpha.cos() - G_MPS2 * alpha.sin());
+        let lf =
+            tel.mass_kg * (v * v * c.curvature_per_m.abs() * alpha.cos() - G_MPS2 * alpha.sin());
         f_lf_n = f_lf_n.max(lf);
         let off = tel.lateral_offset_m[i].abs();
         deviation = deviation.max(off);
@@ -136,11 +168,16 @@ pub fn evaluate_run(
             }
             util_max = util_max.max(t.util[i]);
         }
-        if longest_run(rows.iter().map(|&i| t.util[i] >= SLIP_UTILISATION)) >= hold_rows(SLIP_HOLD_S) {
+        if longest_run(rows.iter().map(|&i| t.util[i] >= SLIP_UTILISATION))
+            >= hold_rows(SLIP_HOLD_S)
+        {
             tire_slip = true;
         }
     }
-    let axles = tel.ltr_axle.len().max(tel.tires.iter().map(|t| t.axle).max().unwrap_or(0));
+    let axles = tel
+        .ltr_axle
+        .len()
+        .max(tel.tires.iter().map(|t| t.axle).max().unwrap_or(0));
     let mut axle_slip = false;
     for a in 1..=axles {
         let saturated = rows.iter().map(|&i| {
@@ -158,15 +195,31 @@ pub fn evaluate_run(
 
     let ltr_max = rows.iter().map(|&i| tel.ltr[i].abs()).fold(0.0, f64::max);
     let ltr_rms = rms(rows.iter().map(|&i| tel.ltr[i]));
-    let ltr_max_per_axle: Vec<f64> =
-        tel.ltr_axle.iter().map(|a| rows.iter().map(|&i| a[i].abs()).fold(0.0, f64::max)).collect();
-    let lifted = tel
+    let ltr_max_per_axle: Vec<f64> = tel
         .ltr_axle
         .iter()
-        .any(|a| longest_run(rows.iter().map(|&i| a[i].abs() >= WHEEL_LIFT_LTR)) >= hold_rows(ROLLOVER_HOLD_S));
+        .map(|a| rows.iter().map(|&i| a[i].abs()).fold(0.0, f64::max))
+        .collect();
+    let lifted = tel.ltr_axle.iter().any(|a| {
+        longest_run(rows.iter().map(|&i| a[i].abs() >= WHEEL_LIFT_LTR))
+            >= hold_rows(ROLLOVER_HOLD_S)
+    });
 
-    let ay_max = rows.iter().map(|&i| tel.ay_mps2[i].abs()).fold(0.0, f64::max);
-    let sideslip_max = rows.iter().map(|&i| tel.sideslip_deg[i].abs()).fold(0.0, f64::max);
+    let half = hold_rows(0.5 * ROLLOVER_LTR_WINDOW_S);
+    let rollover_ltr = tel
+        .ltr_axle
+        .iter()
+        .map(|a| smoothed_max_abs(a, &rows, half))
+        .fold(smoothed_max_abs(&tel.ltr, &rows, half), f64::max);
+
+    let ay_max = rows
+        .iter()
+        .map(|&i| tel.ay_mps2[i].abs())
+        .fold(0.0, f64::max);
+    let sideslip_max = rows
+        .iter()
+        .map(|&i| tel.sideslip_deg[i].abs())
+        .fold(0.0, f64::max);
 
     // Friction demand over the arc; the whole window when no row lies on the arc.
     let demand_of = |i: usize| {
@@ -180,12 +233,22 @@ pub fn evaluate_run(
     let arc_rows: Vec<usize> = rows
         .iter()
         .copied()
-        .filter(|&i| tel.station_m[i] >= curve.arc_start_station_m && tel.station_m[i] <= curve.arc_end_station_m)
+        .filter(|&i| {
+            tel.station_m[i] >= curve.arc_start_station_m
+                && tel.station_m[i] <= curve.arc_end_station_m
+        })
         .collect();
-    let demand_rows = if arc_rows.is_empty() { &rows } else { &arc_rows };
+    let demand_rows = if arc_rows.is_empty() {
+        &rows
+    } else {
+        &arc_rows
+    };
     let demands: Vec<f64> = demand_rows.iter().filter_map(|&i| demand_of(i)).collect();
-    let friction_demand_mean =
-        if demands.is_empty() { 0.0 } else { demands.iter().sum::<f64>() / demands.len() as f64 };
+    let friction_demand_mean = if demands.is_empty() {
+        0.0
+    } else {
+        demands.iter().sum::<f64>() / demands.len() as f64
+    };
 
     let mut outcome = Outcome::None;
     if tire_slip || axle_slip {
@@ -194,7 +257,10 @@ pub fn evaluate_run(
     if departed || tel.termination == Termination::OffRoad {
         outcome = Outcome::LaneDeparture;
     }
-    if matches!(tel.termination, Termination::Spin | Termination::Stalled | Termination::Timeout) {
+    if matches!(
+        tel.termination,
+        Termination::Spin | Termination::Stalled | Termination::Timeout
+    ) {
         outcome = Outcome::LossOfControl;
     }
     if lifted || tel.termination == Termination::Rollover {
@@ -220,6 +286,7 @@ pub fn evaluate_run(
         },
         friction_demand_mean,
         at_friction_limit: tire_slip || axle_slip,
+        rollover_ltr,
         rows: rows.len(),
         termination: tel.termination,
     }

@@ -88,13 +88,41 @@ impl AuditOptions {
     /// Checks every option's range.
     pub fn validate(&self) -> Result<(), AuditError> {
         let checks: [(&'static str, f64, bool); 7] = [
-            ("safety_margin", self.safety_margin, (0.0..1.0).contains(&self.safety_margin)),
-            ("ltr_limit", self.ltr_limit, self.ltr_limit > 0.0 && self.ltr_limit <= 1.0),
-            ("speed_step_kmh", self.speed_step_kmh, self.speed_step_kmh >= 0.1),
-            ("max_speed_kmh", self.max_speed_kmh, self.max_speed_kmh > self.min_speed_kmh),
-            ("min_speed_kmh", self.min_speed_kmh, self.min_speed_kmh >= 1.0),
-            ("tolerance_kmh", self.tolerance_kmh, self.tolerance_kmh > 0.0 && self.tolerance_kmh <= 1.0),
-            ("exit_m", self.exit_m, self.exit_m >= 0.0 && self.approach_min_m >= 0.0 && self.approach_time_s >= 0.0),
+            (
+                "safety_margin",
+                self.safety_margin,
+                (0.0..1.0).contains(&self.safety_margin),
+            ),
+            (
+                "ltr_limit",
+                self.ltr_limit,
+                self.ltr_limit > 0.0 && self.ltr_limit <= 1.0,
+            ),
+            (
+                "speed_step_kmh",
+                self.speed_step_kmh,
+                self.speed_step_kmh >= 0.1,
+            ),
+            (
+                "max_speed_kmh",
+                self.max_speed_kmh,
+                self.max_speed_kmh > self.min_speed_kmh,
+            ),
+            (
+                "min_speed_kmh",
+                self.min_speed_kmh,
+                self.min_speed_kmh >= 1.0,
+            ),
+            (
+                "tolerance_kmh",
+                self.tolerance_kmh,
+                self.tolerance_kmh > 0.0 && self.tolerance_kmh <= 1.0,
+            ),
+            (
+                "exit_m",
+                self.exit_m,
+                self.exit_m >= 0.0 && self.approach_min_m >= 0.0 && self.approach_time_s >= 0.0,
+            ),
         ];
         for (name, value, ok) in checks {
             if !ok || !value.is_finite() {

@@ -1,7 +1,9 @@
 //! From runs to a recommendation: the five limit searches of DESIGN §6 on one shared run
 //! cache, the recommended speed and its governing criterion, and design consistency.
 
-use crate::audit::aashto::{aashto_side_friction, point_mass_comfort_speed_kmh, point_mass_speed_kmh};
+use crate::audit::aashto::{
+    aashto_side_friction, point_mass_comfort_speed_kmh, point_mass_speed_kmh,
+};
 use crate::audit::limits::{find_limit, LimitSearch, RunCache, SearchBounds, Verdict};
 use crate::audit::metrics::{RunEvaluation, SLIP_UTILISATION};
 use crate::audit::report::{Consistency, Criterion, Limits, Outcome};
@@ -57,9 +59,14 @@ fn slip_verdict(ev: &RunEvaluation) -> Verdict {
 /// Runs the five searches on `cache` and picks the recommendation (DESIGN §6):
 /// recommended = the lowest of the criteria's highest passing speeds (side friction,
 /// rollover, lane departure, comfort), rounded down to `speed_step_kmh`. When no criterion
-/// fails up to the top of the search, the top speed rounded down is recommended and
-/// `comfort` is named (the criterion that would govern first on a flatter alignment).
-pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_kmh: f64) -> Result<Recommendation, E> {
+/// fails up to the top of the search (the vehicle's top speed or `max_speed_kmh`), that top
+/// speed rounded down is recommended and the criterion named is the one closest to its
+/// limit there (largest ratio of demand to limit).
+pub fn recommend<E>(
+    cache: &mut RunCache<'_, E>,
+    inp: &LimitInputs,
+    speed_step_kmh: f64,
+) -> Result<Recommendation, E> {
     let b = inp.bounds;
     let r = inp.radius_m;
     let e = inp.superelevation;
@@ -69,7 +76,10 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
     let comfort_guess = point_mass_comfort_speed_kmh(r, e).unwrap_or(b.max_kmh);
     let comfort_verdict = |v: f64, ev: &RunEvaluation| {
         let margin = ev.friction_demand_mean - aashto_side_friction(v);
-        Verdict { fails: margin > 0.0 || slip_verdict(ev).fails, margin }
+        Verdict {
+            fails: margin > 0.0 || slip_verdict(ev).fails,
+            margin,
+        }
     };
     let comfort = find_limit(cache, &comfort_verdict, comfort_guess, b)?;
 
@@ -79,7 +89,10 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
 
     // Side friction: F_RMS ≤ (1 − δ)·F_RMS at side_slip_kmh (seed 002 eq. 12).
     let side_friction = match side_slip.fail_kmh {
-        None => LimitSearch { pass_kmh: Some(b.max_kmh), fail_kmh: None },
+        None => LimitSearch {
+            pass_kmh: Some(b.max_kmh),
+            fail_kmh: None,
+        },
         Some(v_ss) => {
             let f_ref = cache.get(v_ss)?.metrics.f_rms_n;
             let f_allowed = (1.0 - inp.safety_margin) * f_ref;
@@ -87,22 +100,28 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
             let guess = speed_for_demand((1.0 - inp.safety_margin) * d_ss);
             let verdict = |_: f64, ev: &RunEvaluation| {
                 let margin = (ev.metrics.f_rms_n - f_allowed) / f_allowed.abs().max(1.0);
-                Verdict { fails: margin > 0.0 || slip_verdict(ev).fails, margin }
+                Verdict {
+                    fails: margin > 0.0 || slip_verdict(ev).fails,
+                    margin,
+                }
             };
             find_limit(cache, &verdict, guess, b)?
         }
     };
 
-    // Rollover: the largest |LTR| of the vehicle or of any one axle ≥ ltr_limit (an axle's
-    // wheels lift first on a multi-axle vehicle); guess from the static threshold.
+    // Rollover: the largest |LTR| of the vehicle or of any one axle, averaged over 0.2 s
+    // (metrics::ROLLOVER_LTR_WINDOW_S), ≥ ltr_limit (an axle's wheels lift first on a
+    // multi-axle vehicle); guess from the static threshold.
     let roll_guess = 0.9 * speed_for_demand(inp.ltr_limit * inp.rollover_threshold_g);
     let ltr_limit = inp.ltr_limit;
     let rollover = find_limit(
         cache,
         &|_, ev| {
-            let ltr = ev.metrics.ltr_max_per_axle.iter().copied().fold(ev.metrics.ltr_max, f64::max);
-            let margin = ltr - ltr_limit;
-            Verdict { fails: margin >= 0.0 || ev.metrics.outcome == Outcome::Rollover, margin }
+            let margin = ev.rollover_ltr - ltr_limit;
+            Verdict {
+                fails: margin >= 0.0 || ev.metrics.outcome == Outcome::Rollover,
+                margin,
+            }
         },
         roll_guess,
         b,
@@ -125,7 +144,9 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
         rollover_kmh: rollover.fail_kmh,
         lane_departure_kmh: lane.fail_kmh,
         comfort_kmh: comfort.fail_kmh.map(|_| comfort.pass_kmh.unwrap_or(0.0)),
-        side_friction_kmh: side_friction.fail_kmh.map(|_| side_friction.pass_kmh.unwrap_or(0.0)),
+        side_friction_kmh: side_friction
+            .fail_kmh
+            .map(|_| side_friction.pass_kmh.unwrap_or(0.0)),
     };
     // Highest passing speed of each criterion that fails somewhere.
     let candidates = [
@@ -142,6 +163,36 @@ pub fn recommend<E>(cache: &mut RunCache<'_, E>, inp: &LimitInputs, speed_step_k
                 best = (c, v);
             }
         }
+    }
+    if candidates.iter().all(|(_, s)| s.fail_kmh.is_none()) {
+        // Nothing fails up to the top speed: name the criterion closest to its limit there.
+        let ev = cache.get(b.max_kmh)?;
+        let ratios = [
+            (
+                Criterion::Comfort,
+                ev.friction_demand_mean / aashto_side_friction(b.max_kmh),
+            ),
+            (Criterion::Rollover, ev.rollover_ltr / inp.ltr_limit),
+            (
+                Criterion::LaneDeparture,
+                ev.metrics.lateral_deviation_max_m / half_free.max(0.01),
+            ),
+            (
+                Criterion::SideFriction,
+                ev.metrics.friction_utilisation_max / SLIP_UTILISATION,
+            ),
+        ];
+        best.0 = ratios
+            .iter()
+            .copied()
+            .fold((Criterion::Comfort, f64::NEG_INFINITY), |a, b| {
+                if b.1 > a.1 {
+                    b
+                } else {
+                    a
+                }
+            })
+            .0;
     }
     let step = speed_step_kmh.max(SPEED_STEP_MIN_KMH);
     let recommended = (best.1 / step + 1e-9).floor() * step;
@@ -173,7 +224,11 @@ mod tests {
     use super::*;
     use crate::audit::limits::tests::point_mass_run;
 
-    const BOUNDS: SearchBounds = SearchBounds { min_kmh: 10.0, max_kmh: 160.0, tolerance_kmh: 1.0 };
+    const BOUNDS: SearchBounds = SearchBounds {
+        min_kmh: 10.0,
+        max_kmh: 160.0,
+        tolerance_kmh: 1.0,
+    };
     /// Runs one limit search may take on average (issue 4: under 12).
     const MAX_RUNS_PER_LIMIT: u32 = 12;
     /// Closed-form limits are matched to the search tolerance plus the grid.
@@ -203,7 +258,11 @@ mod tests {
         let comfort = rec.limits.comfort_kmh.expect("comfort limit");
         let exact = point_mass_comfort_speed_kmh(r, e).expect("crossing");
         assert!((comfort - exact).abs() <= TOL_KMH, "{comfort} vs {exact}");
-        assert!(cache.runs() < 5 * MAX_RUNS_PER_LIMIT, "{} runs", cache.runs());
+        assert!(
+            cache.runs() < 5 * MAX_RUNS_PER_LIMIT,
+            "{} runs",
+            cache.runs()
+        );
     }
 
     #[test]
@@ -218,8 +277,13 @@ mod tests {
         let got_slip = rec.limits.side_slip_kmh.expect("slips");
         let got_margin = rec.limits.side_friction_kmh.expect("margin");
         assert!((got_slip - slip).abs() <= TOL_KMH, "{got_slip} vs {slip}");
-        assert!((got_margin - margin).abs() <= 2.0 * TOL_KMH, "{got_margin} vs {margin}");
-        assert!(rec.recommended_speed_kmh <= got_margin && rec.recommended_speed_kmh > got_margin - 5.0);
+        assert!(
+            (got_margin - margin).abs() <= 2.0 * TOL_KMH,
+            "{got_margin} vs {margin}"
+        );
+        assert!(
+            rec.recommended_speed_kmh <= got_margin && rec.recommended_speed_kmh > got_margin - 5.0
+        );
     }
 
     #[test]

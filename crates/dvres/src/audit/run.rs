@@ -6,7 +6,9 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use super::limits::{RunCache, SearchBounds};
 use super::metrics::{evaluate_run, RunEvaluation};
 use super::recommend::{consistency, recommend, LimitInputs};
-use super::report::{Assumptions, AuditReport, Consistency, CurveReport, CurveResult, Outcome, RoadInfo, RunMetrics};
+use super::report::{
+    Assumptions, AuditReport, Consistency, CurveReport, CurveResult, Outcome, RoadInfo, RunMetrics,
+};
 use super::{AuditError, AuditOptions, AuditPlan, Condition, ConditionSurface, Progress};
 use crate::driver::{DriverParams, DriverVehicle, LateralLaw, PreviewDriver, SpeedMode};
 use crate::road::{Curve, Road, Surface};
@@ -40,13 +42,18 @@ pub fn simulate_curve(
     initial_speed_mps: f64,
     options: &AuditOptions,
 ) -> Result<CurveRun, AuditError> {
-    let approach = options.approach_min_m.max(options.approach_time_s * initial_speed_mps);
+    let approach = options
+        .approach_min_m
+        .max(options.approach_time_s * initial_speed_mps);
     let approach = match mode {
-        SpeedMode::OperatingProfile { sight_distance_m, .. } => approach.max(sight_distance_m + 100.0),
+        SpeedMode::OperatingProfile {
+            sight_distance_m, ..
+        } => approach.max(sight_distance_m + 100.0),
         SpeedMode::Constant { .. } => approach,
     };
     let start = curve.start_station_m - approach;
-    let end = (curve.end_station_m + options.exit_m).min(road.end_station_m().max(curve.end_station_m));
+    let end =
+        (curve.end_station_m + options.exit_m).min(road.end_station_m().max(curve.end_station_m));
     let spec = RunSpec {
         start_station_m: start,
         end_station_m: end,
@@ -63,16 +70,22 @@ pub fn simulate_curve(
     };
     if let LateralLaw::Preview(p) = &mut params.lateral {
         // A long vehicle's driver looks at least one and a half wheelbases ahead.
-        p.min_preview_m = p.min_preview_m.max(MIN_PREVIEW_WHEELBASES * driver_vehicle.wheelbase_m);
+        p.min_preview_m = p
+            .min_preview_m
+            .max(MIN_PREVIEW_WHEELBASES * driver_vehicle.wheelbase_m);
     }
-    let mut driver = PreviewDriver::new(driver_vehicle, params, mode)
-        .map_err(|source| AuditError::Driver { vehicle: vehicle.id().to_string(), source })?;
-    let telemetry = sim::run(vehicle, road, &mut driver, &spec).map_err(|source| AuditError::Sim {
-        curve_no: curve.curve_no,
-        vehicle: vehicle.id().to_string(),
-        speed_kmh: mps_to_kmh(initial_speed_mps),
-        source,
-    })?;
+    let mut driver =
+        PreviewDriver::new(driver_vehicle, params, mode).map_err(|source| AuditError::Driver {
+            vehicle: vehicle.id().to_string(),
+            source,
+        })?;
+    let telemetry =
+        sim::run(vehicle, road, &mut driver, &spec).map_err(|source| AuditError::Sim {
+            curve_no: curve.curve_no,
+            vehicle: vehicle.id().to_string(),
+            speed_kmh: mps_to_kmh(initial_speed_mps),
+            source,
+        })?;
     Ok(CurveRun { telemetry, spec })
 }
 
@@ -98,6 +111,7 @@ fn diverged_evaluation(speed_kmh: f64, axles: usize) -> RunEvaluation {
         },
         friction_demand_mean: f64::INFINITY,
         at_friction_limit: true,
+        rollover_ltr: 1.0,
         rows: 0,
         termination: sim::Termination::Spin,
     }
@@ -128,29 +142,55 @@ pub fn audit_cell(
             return Err(AuditError::Cancelled);
         }
         let v = kmh_to_mps(speed_kmh);
-        let result = simulate_curve(vehicle, &surface, curve, SpeedMode::Constant { target_speed_mps: v }, v, options);
+        let result = simulate_curve(
+            vehicle,
+            &surface,
+            curve,
+            SpeedMode::Constant {
+                target_speed_mps: v,
+            },
+            v,
+            options,
+        );
         on_run();
         match result {
-            Ok(run) => Ok(evaluate_run(&run.telemetry, &surface, curve, width, speed_kmh)),
-            Err(AuditError::Sim { source: SimError::Diverged { .. }, .. }) => Ok(diverged_evaluation(speed_kmh, axles)),
+            Ok(run) => Ok(evaluate_run(
+                &run.telemetry,
+                &surface,
+                curve,
+                width,
+                speed_kmh,
+            )),
+            Err(AuditError::Sim {
+                source: SimError::Diverged { .. },
+                ..
+            }) => Ok(diverged_evaluation(speed_kmh, axles)),
             Err(e) => Err(e),
         }
     };
     let mut cache = RunCache::new(run_constant);
 
-    let friction_min = condition.friction().unwrap_or(curve.min_friction_left.min(curve.min_friction_right));
+    let friction_min = condition
+        .friction()
+        .unwrap_or(curve.min_friction_left.min(curve.min_friction_right));
     let rollover_threshold_g = (0..axles)
         .map(|a| vehicle.track_m(a))
         .filter(|t| *t > 0.0)
         .fold(f64::INFINITY, f64::min)
         / (2.0 * vehicle.cg_height_m().max(0.1));
     let mid = 0.5 * (curve.arc_start_station_m + curve.arc_end_station_m);
-    let top_kmh = options.max_speed_kmh.min(mps_to_kmh(vehicle.max_speed_mps()));
+    let top_kmh = options
+        .max_speed_kmh
+        .min(mps_to_kmh(vehicle.max_speed_mps()));
     let inputs = LimitInputs {
         radius_m: curve.min_radius_m,
         superelevation: curve.superelevation,
         friction_min,
-        rollover_threshold_g: if rollover_threshold_g.is_finite() { rollover_threshold_g } else { 1.0 },
+        rollover_threshold_g: if rollover_threshold_g.is_finite() {
+            rollover_threshold_g
+        } else {
+            1.0
+        },
         vehicle_width_m: width,
         lane_width_m: road.centerline(mid).lane_width_m,
         safety_margin: options.safety_margin,
@@ -190,11 +230,23 @@ pub fn audit_cell(
         class,
         sight_distance_m: options.sight_distance_m,
     };
-    let profile = simulate_curve(vehicle, &surface, curve, mode, desired * class.speed_factor(), options);
+    let profile = simulate_curve(
+        vehicle,
+        &surface,
+        curve,
+        mode,
+        desired * class.speed_factor(),
+        options,
+    );
     on_run();
     let consistency_rating = match profile {
-        Ok(run) => speed_drop_kmh(&run.telemetry, curve).map(consistency).unwrap_or(Consistency::Poor),
-        Err(AuditError::Sim { source: SimError::Diverged { .. }, .. }) => Consistency::Poor,
+        Ok(run) => speed_drop_kmh(&run.telemetry, curve)
+            .map(consistency)
+            .unwrap_or(Consistency::Poor),
+        Err(AuditError::Sim {
+            source: SimError::Diverged { .. },
+            ..
+        }) => Consistency::Poor,
         Err(e) => return Err(e),
     };
 
@@ -257,17 +309,29 @@ pub fn run_audit(
     let curves = road.curves();
     let cells: Vec<(usize, usize, usize)> = (0..curves.len())
         .flat_map(|c| {
-            (0..plan.vehicles.len()).flat_map(move |v| (0..plan.conditions.len()).map(move |k| (c, v, k)))
+            (0..plan.vehicles.len())
+                .flat_map(move |v| (0..plan.conditions.len()).map(move |k| (c, v, k)))
         })
         .collect();
     let total = cells.len() as u64 * RUNS_PER_CELL_BOUND;
     let done = AtomicU64::new(0);
     let on_run = || {
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-        progress(Progress { done: d, total: total.max(d) });
+        progress(Progress {
+            done: d,
+            total: total.max(d),
+        });
     };
     let one = |&(c, v, k): &(usize, usize, usize)| {
-        audit_cell(road, &curves[c], &plan.vehicles[v], plan.conditions[k], &plan.options, &on_run, cancel)
+        audit_cell(
+            road,
+            &curves[c],
+            &plan.vehicles[v],
+            plan.conditions[k],
+            &plan.options,
+            &on_run,
+            cancel,
+        )
     };
     #[cfg(feature = "parallel")]
     let results: Vec<Result<CurveResult, AuditError>> = {

@@ -14,10 +14,12 @@ mod speed;
 mod steering;
 
 pub use class::DriverClass;
-pub use speed::{operating_speed_target_mps, SpeedController, SpeedMode, SpeedPidParams, TorqueRequest};
+pub use speed::{
+    operating_speed_target_mps, SpeedController, SpeedMode, SpeedPidParams, TorqueRequest,
+};
 pub use steering::{
-    road_wheel_angle_rad, ActuatorParams, DriverVehicle, PreviewParams, PreviewSteering, SteeringActuator,
-    SuperTwisting, SuperTwistingParams,
+    road_wheel_angle_rad, ActuatorParams, DriverVehicle, PreviewParams, PreviewSteering,
+    SteeringActuator, SuperTwisting, SuperTwistingParams,
 };
 
 use serde::{Deserialize, Serialize};
@@ -75,8 +77,14 @@ impl DriverParams {
     /// Parameters of a driver class: the preview time of the class (the speed choice comes
     /// with [`SpeedMode::OperatingProfile`]).
     pub fn for_class(class: DriverClass) -> Self {
-        let preview = PreviewParams { preview_time_s: class.preview_time_s(), ..PreviewParams::default() };
-        Self { lateral: LateralLaw::Preview(preview), ..Self::default() }
+        let preview = PreviewParams {
+            preview_time_s: class.preview_time_s(),
+            ..PreviewParams::default()
+        };
+        Self {
+            lateral: LateralLaw::Preview(preview),
+            ..Self::default()
+        }
     }
 }
 
@@ -96,47 +104,117 @@ pub struct PreviewDriver {
     last_target_speed_mps: f64,
 }
 
-fn check(name: &'static str, value: f64, ok: bool, expected: &'static str) -> Result<(), DriverError> {
+fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), DriverError> {
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(DriverError::OutOfRange { name, value, expected })
+        Err(DriverError::OutOfRange {
+            name,
+            value,
+            expected,
+        })
     }
 }
 
 impl PreviewDriver {
     /// A driver for `vehicle` with `params`, aiming at speeds per `mode`.
-    pub fn new(vehicle: DriverVehicle, params: DriverParams, mode: SpeedMode) -> Result<Self, DriverError> {
-        check("wheelbase_m", vehicle.wheelbase_m, vehicle.wheelbase_m > 0.0, "> 0 m")?;
-        check("steering_ratio", vehicle.steering_ratio, vehicle.steering_ratio > 0.0, "> 0")?;
+    pub fn new(
+        vehicle: DriverVehicle,
+        params: DriverParams,
+        mode: SpeedMode,
+    ) -> Result<Self, DriverError> {
+        check(
+            "wheelbase_m",
+            vehicle.wheelbase_m,
+            vehicle.wheelbase_m > 0.0,
+            "> 0 m",
+        )?;
+        check(
+            "steering_ratio",
+            vehicle.steering_ratio,
+            vehicle.steering_ratio > 0.0,
+            "> 0",
+        )?;
         check("mass_kg", vehicle.mass_kg, vehicle.mass_kg > 0.0, "> 0 kg")?;
-        check("wheel_radius_m", vehicle.wheel_radius_m, vehicle.wheel_radius_m > 0.0, "> 0 m")?;
-        check("max_steer_wheel_rad", vehicle.max_steer_wheel_rad, vehicle.max_steer_wheel_rad > 0.0, "> 0 rad")?;
+        check(
+            "wheel_radius_m",
+            vehicle.wheel_radius_m,
+            vehicle.wheel_radius_m > 0.0,
+            "> 0 m",
+        )?;
+        check(
+            "max_steer_wheel_rad",
+            vehicle.max_steer_wheel_rad,
+            vehicle.max_steer_wheel_rad > 0.0,
+            "> 0 rad",
+        )?;
         check(
             "reaction_delay_s",
             params.actuator.reaction_delay_s,
             (0.0..=1.0).contains(&params.actuator.reaction_delay_s),
             "0 … 1 s",
         )?;
-        check("max_rate_radps", params.actuator.max_rate_radps, params.actuator.max_rate_radps > 0.0, "> 0 rad/s")?;
+        check(
+            "max_rate_radps",
+            params.actuator.max_rate_radps,
+            params.actuator.max_rate_radps > 0.0,
+            "> 0 rad/s",
+        )?;
         let lateral = match params.lateral {
             LateralLaw::Preview(p) => {
-                check("preview_time_s", p.preview_time_s, p.preview_time_s > 0.0, "> 0 s")?;
-                check("min_preview_m", p.min_preview_m, p.min_preview_m > 0.0, "> 0 m")?;
+                check(
+                    "preview_time_s",
+                    p.preview_time_s,
+                    p.preview_time_s > 0.0,
+                    "> 0 s",
+                )?;
+                check(
+                    "min_preview_m",
+                    p.min_preview_m,
+                    p.min_preview_m > 0.0,
+                    "> 0 m",
+                )?;
                 Lateral::Preview(PreviewSteering::new(p))
             }
             LateralLaw::SuperTwisting(p) => {
-                check("lambda_per_s", p.lambda_per_s, p.lambda_per_s > 0.0, "> 0 1/s")?;
+                check(
+                    "lambda_per_s",
+                    p.lambda_per_s,
+                    p.lambda_per_s > 0.0,
+                    "> 0 1/s",
+                )?;
                 Lateral::SuperTwisting(SuperTwisting::new(p))
             }
         };
         match mode {
-            SpeedMode::Constant { target_speed_mps } => {
-                check("target_speed_mps", target_speed_mps, target_speed_mps > 0.0, "> 0 m/s")?
-            }
-            SpeedMode::OperatingProfile { desired_speed_mps, sight_distance_m, .. } => {
-                check("desired_speed_mps", desired_speed_mps, desired_speed_mps > 0.0, "> 0 m/s")?;
-                check("sight_distance_m", sight_distance_m, sight_distance_m >= 0.0, "≥ 0 m")?;
+            SpeedMode::Constant { target_speed_mps } => check(
+                "target_speed_mps",
+                target_speed_mps,
+                target_speed_mps > 0.0,
+                "> 0 m/s",
+            )?,
+            SpeedMode::OperatingProfile {
+                desired_speed_mps,
+                sight_distance_m,
+                ..
+            } => {
+                check(
+                    "desired_speed_mps",
+                    desired_speed_mps,
+                    desired_speed_mps > 0.0,
+                    "> 0 m/s",
+                )?;
+                check(
+                    "sight_distance_m",
+                    sight_distance_m,
+                    sight_distance_m >= 0.0,
+                    "≥ 0 m",
+                )?;
             }
         }
         Ok(Self {
@@ -166,10 +244,18 @@ impl Controller for PreviewDriver {
             Lateral::SuperTwisting(st) => st.road_wheel_rad(obs, road, &self.vehicle, dt_s),
         };
         let wanted = road_wheel_rad * self.vehicle.steering_ratio;
-        let steer = self.actuator.step(wanted, self.vehicle.max_steer_wheel_rad, dt_s);
-        let torque = self.speed.step(road, obs.station_m, obs.speed_mps, &self.vehicle, dt_s);
+        let steer = self
+            .actuator
+            .step(wanted, self.vehicle.max_steer_wheel_rad, dt_s);
+        let torque = self
+            .speed
+            .step(road, obs.station_m, obs.speed_mps, &self.vehicle, dt_s);
         self.last_target_speed_mps = torque.target_speed_mps;
-        Command { steer_wheel_rad: steer, drive_torque_nm: torque.drive_torque_nm, brake_torque_nm: torque.brake_torque_nm }
+        Command {
+            steer_wheel_rad: steer,
+            drive_torque_nm: torque.drive_torque_nm,
+            brake_torque_nm: torque.brake_torque_nm,
+        }
     }
 }
 
@@ -213,7 +299,11 @@ impl DriverVehicle {
             max_steer_wheel_rad: vehicle.max_steer_wheel_rad(),
             mass_kg: mass,
             wheel_radius_m: vehicle.wheel_radius_m(),
-            drag_per_mass_per_m: 0.5 * aero.air_density_kgpm3 * aero.drag_coefficient * aero.frontal_area_m2 / mass,
+            drag_per_mass_per_m: 0.5
+                * aero.air_density_kgpm3
+                * aero.drag_coefficient
+                * aero.frontal_area_m2
+                / mass,
             ..Self::default()
         }
     }

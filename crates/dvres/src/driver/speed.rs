@@ -24,7 +24,11 @@ pub struct SpeedPidParams {
 
 impl Default for SpeedPidParams {
     fn default() -> Self {
-        Self { kp_per_s: 1.0, ki_per_s2: 0.3, kd: 0.0 }
+        Self {
+            kp_per_s: 1.0,
+            ki_per_s2: 0.3,
+            kd: 0.0,
+        }
     }
 }
 
@@ -108,7 +112,13 @@ pub struct TorqueRequest {
 impl SpeedController {
     /// A controller in `mode` with these gains.
     pub fn new(params: SpeedPidParams, mode: SpeedMode) -> Self {
-        Self { params, mode, integral_m: 0.0, previous_error_mps: None, profile_target_mps: None }
+        Self {
+            params,
+            mode,
+            integral_m: 0.0,
+            previous_error_mps: None,
+            profile_target_mps: None,
+        }
     }
 
     /// The speed mode.
@@ -117,10 +127,20 @@ impl SpeedController {
     }
 
     /// Target speed at this instant, m/s.
-    pub fn target_speed_mps(&mut self, road: &dyn Surface, station_m: f64, speed_mps: f64, dt_s: f64) -> f64 {
+    pub fn target_speed_mps(
+        &mut self,
+        road: &dyn Surface,
+        station_m: f64,
+        speed_mps: f64,
+        dt_s: f64,
+    ) -> f64 {
         match self.mode {
             SpeedMode::Constant { target_speed_mps } => target_speed_mps,
-            SpeedMode::OperatingProfile { desired_speed_mps, class, sight_distance_m } => {
+            SpeedMode::OperatingProfile {
+                desired_speed_mps,
+                class,
+                sight_distance_m,
+            } => {
                 let rule = operating_speed_target_mps(
                     road,
                     station_m,
@@ -141,11 +161,18 @@ impl SpeedController {
     /// resistance (the driver knows roughly what holds the car back), PID on the rest, and
     /// conditional integration as anti-windup: the integral only grows while the output is
     /// not saturated in the direction of the error.
-    pub fn step(&mut self, road: &dyn Surface, station_m: f64, speed_mps: f64, vehicle: &DriverVehicle, dt_s: f64) -> TorqueRequest {
+    pub fn step(
+        &mut self,
+        road: &dyn Surface,
+        station_m: f64,
+        speed_mps: f64,
+        vehicle: &DriverVehicle,
+        dt_s: f64,
+    ) -> TorqueRequest {
         let target = self.target_speed_mps(road, station_m, speed_mps, dt_s);
         let grade = road.centerline(station_m).grade;
-        let resist_mps2 =
-            G_MPS2 * (vehicle.rolling_resistance + grade) + vehicle.drag_per_mass_per_m * speed_mps * speed_mps;
+        let resist_mps2 = G_MPS2 * (vehicle.rolling_resistance + grade)
+            + vehicle.drag_per_mass_per_m * speed_mps * speed_mps;
         let error = target - speed_mps;
         let derivative = match self.previous_error_mps {
             Some(p) if dt_s > 0.0 => (error - p) / dt_s,
@@ -153,9 +180,11 @@ impl SpeedController {
         };
         self.previous_error_mps = Some(error);
         let p = &self.params;
-        let unclamped = resist_mps2 + p.kp_per_s * error + p.ki_per_s2 * self.integral_m + p.kd * derivative;
+        let unclamped =
+            resist_mps2 + p.kp_per_s * error + p.ki_per_s2 * self.integral_m + p.kd * derivative;
         let accel = unclamped.clamp(-vehicle.max_brake_decel_mps2, vehicle.max_drive_accel_mps2);
-        let saturated_same_way = (unclamped > accel && error > 0.0) || (unclamped < accel && error < 0.0);
+        let saturated_same_way =
+            (unclamped > accel && error > 0.0) || (unclamped < accel && error < 0.0);
         if !saturated_same_way {
             self.integral_m += error * dt_s;
         }

@@ -129,7 +129,12 @@ pub struct SuperTwistingParams {
 
 impl Default for SuperTwistingParams {
     fn default() -> Self {
-        Self { lambda_per_s: 1.0, k1: 0.008, k2: 0.0005, feedforward_lead_s: 0.15 }
+        Self {
+            lambda_per_s: 1.0,
+            k1: 0.008,
+            k2: 0.0005,
+            feedforward_lead_s: 0.15,
+        }
     }
 }
 
@@ -147,7 +152,11 @@ pub struct ActuatorParams {
 
 impl Default for ActuatorParams {
     fn default() -> Self {
-        Self { reaction_delay_s: 0.02, neuromuscular_lag_s: 0.05, max_rate_radps: 400f64.to_radians() }
+        Self {
+            reaction_delay_s: 0.02,
+            neuromuscular_lag_s: 0.05,
+            max_rate_radps: 400f64.to_radians(),
+        }
     }
 }
 
@@ -187,13 +196,18 @@ fn course_error_rad(obs: &Observation) -> f64 {
 /// Road-wheel angle for a path curvature by the steady-state single-track relation
 /// δ = κ·(l + K_us·v²) (seed 004 understeer gradient), rad.
 pub fn road_wheel_angle_rad(curvature_per_m: f64, speed_mps: f64, vehicle: &DriverVehicle) -> f64 {
-    curvature_per_m * (vehicle.wheelbase_m + vehicle.understeer_gradient_rad_per_mps2 * speed_mps * speed_mps)
+    curvature_per_m
+        * (vehicle.wheelbase_m + vehicle.understeer_gradient_rad_per_mps2 * speed_mps * speed_mps)
 }
 
 impl PreviewSteering {
     /// A preview follower with these parameters.
     pub fn new(params: PreviewParams) -> Self {
-        Self { params, integral_m_s: 0.0, gain_hat_m: None }
+        Self {
+            params,
+            integral_m_s: 0.0,
+            gain_hat_m: None,
+        }
     }
 
     /// The parameters.
@@ -222,15 +236,25 @@ impl PreviewSteering {
             road_term += w * (l - u) * road.centerline(obs.station_m + u).curvature_per_m;
         }
         road_term *= h / 3.0;
-        let y_p = obs.lateral_offset_m + l * course_error_rad(obs).sin() + 0.5 * l * l * kappa_vehicle - road_term;
+        let y_p =
+            obs.lateral_offset_m + l * course_error_rad(obs).sin() + 0.5 * l * l * kappa_vehicle
+                - road_term;
         (y_p, l)
     }
 
     /// Commanded road-wheel angle, rad, before the actuator.
-    pub fn road_wheel_rad(&mut self, obs: &Observation, road: &dyn Surface, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+    pub fn road_wheel_rad(
+        &mut self,
+        obs: &Observation,
+        road: &dyn Surface,
+        vehicle: &DriverVehicle,
+        dt_s: f64,
+    ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
         let (y_p, l) = self.predicted_error_m(obs, road);
-        let kappa_ff = road.centerline(obs.station_m + v * self.params.feedforward_lead_s).curvature_per_m;
+        let kappa_ff = road
+            .centerline(obs.station_m + v * self.params.feedforward_lead_s)
+            .curvature_per_m;
         let k_p = self.params.gain * 2.0 / (l * l);
         let integral_m = if self.params.integral_time_s > 0.0 {
             // Bounded so that the integral corrects at most MAX_INTEGRAL_CURVATURE.
@@ -251,7 +275,12 @@ impl PreviewSteering {
     /// relaxes toward what the driver feels, δ / κ_v, the applied road-wheel angle over the
     /// path curvature r/v. This learns the understeer at speed and the effective wheelbase
     /// of multi-axle steering at low speed alike.
-    fn learn_steering_gain(&mut self, obs: &Observation, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+    fn learn_steering_gain(
+        &mut self,
+        obs: &Observation,
+        vehicle: &DriverVehicle,
+        dt_s: f64,
+    ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
         let nominal = road_wheel_angle_rad(1.0, v, vehicle);
         let g = *self.gain_hat_m.get_or_insert(nominal);
@@ -282,7 +311,10 @@ pub struct SuperTwisting {
 impl SuperTwisting {
     /// A lane keeper with these parameters, its integral state at zero.
     pub fn new(params: SuperTwistingParams) -> Self {
-        Self { params, u1_rad: 0.0 }
+        Self {
+            params,
+            u1_rad: 0.0,
+        }
     }
 
     /// The parameters.
@@ -297,9 +329,17 @@ impl SuperTwisting {
     }
 
     /// Commanded road-wheel angle, rad, before the actuator: u = u_eq − k₁|S|^½ sign S + u₁.
-    pub fn road_wheel_rad(&mut self, obs: &Observation, road: &dyn Surface, vehicle: &DriverVehicle, dt_s: f64) -> f64 {
+    pub fn road_wheel_rad(
+        &mut self,
+        obs: &Observation,
+        road: &dyn Surface,
+        vehicle: &DriverVehicle,
+        dt_s: f64,
+    ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
-        let kappa_ff = road.centerline(obs.station_m + v * self.params.feedforward_lead_s).curvature_per_m;
+        let kappa_ff = road
+            .centerline(obs.station_m + v * self.params.feedforward_lead_s)
+            .curvature_per_m;
         let u_eq = road_wheel_angle_rad(kappa_ff, v, vehicle);
         let s = self.sliding_variable(obs);
         let sign = if s > 0.0 {
@@ -329,7 +369,13 @@ pub struct SteeringActuator {
 impl SteeringActuator {
     /// An actuator at rest.
     pub fn new(params: ActuatorParams) -> Self {
-        Self { params, delay_line_rad: Default::default(), applied_rad: 0.0, lagged_rad: 0.0, initialised: false }
+        Self {
+            params,
+            delay_line_rad: Default::default(),
+            applied_rad: 0.0,
+            lagged_rad: 0.0,
+            initialised: false,
+        }
     }
 
     /// Feeds the wanted steering-wheel angle and returns the applied one, rad, after delay,
@@ -351,7 +397,11 @@ impl SteeringActuator {
             self.delay_line_rad.front().copied().unwrap_or(wanted_rad)
         };
         let tau = self.params.neuromuscular_lag_s;
-        self.lagged_rad += if tau > 0.0 { (delayed - self.lagged_rad) * (dt_s / (tau + dt_s)) } else { delayed - self.lagged_rad };
+        self.lagged_rad += if tau > 0.0 {
+            (delayed - self.lagged_rad) * (dt_s / (tau + dt_s))
+        } else {
+            delayed - self.lagged_rad
+        };
         let max_step = self.params.max_rate_radps * dt_s;
         self.applied_rad += (self.lagged_rad - self.applied_rad).clamp(-max_step, max_step);
         self.applied_rad = self.applied_rad.clamp(-max_rad, max_rad);

@@ -55,7 +55,8 @@ pub trait Surface: Send + Sync {
     fn start_station_m(&self) -> f64;
     /// Last station of the road, m.
     fn end_station_m(&self) -> f64;
-    /// The reference line at `station_m` (clamped to the road's range).
+    /// The reference line at `station_m`; beyond the road's ends it continues straight and
+    /// level along the end tangent, so runs may start before the first station.
     fn centerline(&self, station_m: f64) -> CenterlinePoint;
     /// The surface under world point (`x_m`, `y_m`). `station_hint_m` is a nearby station
     /// (the previous answer for that wheel) from which the projection starts.
