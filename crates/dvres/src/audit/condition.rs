@@ -115,4 +115,7 @@ impl Surface for ConditionSurface<'_> {
         }
         p
     }
+    fn is_smooth(&self) -> bool {
+        self.inner.is_smooth()
+    }
 }

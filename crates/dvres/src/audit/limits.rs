@@ -287,6 +287,7 @@ pub(crate) mod tests {
             friction_demand_mean: demand,
             at_friction_limit: util >= 0.98,
             rollover_ltr: ltr,
+            f_rms_inward_n: 1500.0 * G_MPS2 * demand.clamp(0.0, mu),
             rows: 100,
             termination: Termination::EndReached,
         }

@@ -56,6 +56,12 @@ pub struct RunEvaluation {
     /// Largest |LTR| of the whole vehicle or of any axle after a centred moving average over
     /// [`ROLLOVER_LTR_WINDOW_S`]: what the rollover criterion compares with `ltr_limit`.
     pub rollover_ltr: f64,
+    /// RMS over the window of the total lateral force toward the curve's inside only
+    /// (outward values count as 0), N. Seed 002 eq. 11 squares the force whatever its sign;
+    /// at speeds below the balance speed √(g·R·e) of a banked curve the tires hold the
+    /// vehicle *up* the bank and that F_RMS grows as the speed falls. The side-friction
+    /// criterion is about the outward slide, so it uses this one.
+    pub f_rms_inward_n: f64,
     /// Rows in the window.
     pub rows: usize,
     /// How the run ended.
@@ -137,6 +143,7 @@ pub fn evaluate_run(
     let total_fy: Vec<f64> = rows.iter().map(|&i| inside * tel.total_fy_n(i)).collect();
     let f_max_n = total_fy.iter().copied().fold(0.0, f64::max);
     let f_rms_n = rms(total_fy.iter().copied());
+    let f_rms_inward_n = rms(total_fy.iter().map(|f| f.max(0.0)));
 
     let mut f_lf_n: f64 = 0.0;
     let mut deviation: f64 = 0.0;
@@ -287,6 +294,7 @@ pub fn evaluate_run(
         friction_demand_mean,
         at_friction_limit: tire_slip || axle_slip,
         rollover_ltr,
+        f_rms_inward_n,
         rows: rows.len(),
         termination: tel.termination,
     }

@@ -87,19 +87,28 @@ pub fn recommend<E>(
     let slip_guess = 0.95 * point_mass_speed_kmh(r, e, inp.friction_min, 0.0).unwrap_or(b.max_kmh);
     let side_slip = find_limit(cache, &|_, ev| slip_verdict(ev), slip_guess, b)?;
 
-    // Side friction: F_RMS ≤ (1 − δ)·F_RMS at side_slip_kmh (seed 002 eq. 12).
+    // Side friction: F_RMS ≤ (1 − δ)·F_RMS at side_slip_kmh (seed 002 eq. 12), with the
+    // inward F_RMS (metrics::RunEvaluation::f_rms_inward_n) so the criterion rises with speed.
     let side_friction = match side_slip.fail_kmh {
         None => LimitSearch {
             pass_kmh: Some(b.max_kmh),
             fail_kmh: None,
         },
         Some(v_ss) => {
-            let f_ref = cache.get(v_ss)?.metrics.f_rms_n;
+            // F_RMS at side slip; when that run ended early (it rolled or spun before or in
+            // the window, e.g. on the previous curve of a reverse pair) its F_RMS is
+            // truncated, so the largest F_RMS of the runs up to v_ss is taken.
+            let at_slip = cache.get(v_ss)?.f_rms_inward_n;
+            let f_ref = cache
+                .evaluations()
+                .filter(|(v, ev)| *v <= v_ss && ev.f_rms_inward_n.is_finite())
+                .map(|(_, ev)| ev.f_rms_inward_n)
+                .fold(if at_slip.is_finite() { at_slip } else { 0.0 }, f64::max);
             let f_allowed = (1.0 - inp.safety_margin) * f_ref;
             let d_ss = (v_ss / 3.6).powi(2) / (G_MPS2 * r) - e;
             let guess = speed_for_demand((1.0 - inp.safety_margin) * d_ss);
             let verdict = |_: f64, ev: &RunEvaluation| {
-                let margin = (ev.metrics.f_rms_n - f_allowed) / f_allowed.abs().max(1.0);
+                let margin = (ev.f_rms_inward_n - f_allowed) / f_allowed.abs().max(1.0);
                 Verdict {
                     fails: margin > 0.0 || slip_verdict(ev).fails,
                     margin,

@@ -112,6 +112,7 @@ fn diverged_evaluation(speed_kmh: f64, axles: usize) -> RunEvaluation {
         friction_demand_mean: f64::INFINITY,
         at_friction_limit: true,
         rollover_ltr: 1.0,
+        f_rms_inward_n: f64::INFINITY,
         rows: 0,
         termination: sim::Termination::Spin,
     }

@@ -557,4 +557,8 @@ impl Surface for Road {
             friction: if left { fl } else { fr },
         }
     }
+
+    fn is_smooth(&self) -> bool {
+        self.profile.is_none()
+    }
 }

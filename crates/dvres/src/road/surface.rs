@@ -61,6 +61,11 @@ pub trait Surface: Send + Sync {
     /// The surface under world point (`x_m`, `y_m`). `station_hint_m` is a nearby station
     /// (the previous answer for that wheel) from which the projection starts.
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint;
+    /// True when the surface has no longitudinal profile (no roughness): the simulation then
+    /// need not shorten its step to resolve the profile's short wavelengths. Default false.
+    fn is_smooth(&self) -> bool {
+        false
+    }
 }
 
 /// A uniform straight road along the world x axis: constant cross slope, grade and friction,
@@ -81,7 +86,13 @@ pub struct PlaneSurface {
 
 impl Default for PlaneSurface {
     fn default() -> Self {
-        Self { cross_slope: 0.0, grade: 0.0, friction: 1.0, lane_width_m: 3.75, length_m: 100_000.0 }
+        Self {
+            cross_slope: 0.0,
+            grade: 0.0,
+            friction: 1.0,
+            lane_width_m: 3.75,
+            length_m: 100_000.0,
+        }
     }
 }
 
@@ -118,5 +129,8 @@ impl Surface for PlaneSurface {
             normal_world: n,
             friction: self.friction,
         }
+    }
+    fn is_smooth(&self) -> bool {
+        true
     }
 }

@@ -110,7 +110,10 @@ impl Telemetry {
         }
         for t in &self.tires {
             let l = &t.label;
-            let _ = write!(out, ",fz_n_{l},fy_n_{l},fx_n_{l},alpha_deg_{l},kappa_{l},util_{l}");
+            let _ = write!(
+                out,
+                ",fz_n_{l},fy_n_{l},fx_n_{l},alpha_deg_{l},kappa_{l},util_{l}"
+            );
         }
         out.push('\n');
         for i in 0..self.len() {
