@@ -115,7 +115,4 @@ impl Surface for ConditionSurface<'_> {
         }
         p
     }
-    fn is_smooth(&self) -> bool {
-        self.inner.is_smooth()
-    }
 }

@@ -557,8 +557,4 @@ impl Surface for Road {
             friction: if left { fl } else { fr },
         }
     }
-
-    fn is_smooth(&self) -> bool {
-        self.profile.is_none()
-    }
 }

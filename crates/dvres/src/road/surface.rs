@@ -61,11 +61,6 @@ pub trait Surface: Send + Sync {
     /// The surface under world point (`x_m`, `y_m`). `station_hint_m` is a nearby station
     /// (the previous answer for that wheel) from which the projection starts.
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint;
-    /// True when the surface has no longitudinal profile (no roughness): the simulation then
-    /// need not shorten its step to resolve the profile's short wavelengths. Default false.
-    fn is_smooth(&self) -> bool {
-        false
-    }
 }
 
 /// A uniform straight road along the world x axis: constant cross slope, grade and friction,
@@ -129,8 +124,5 @@ impl Surface for PlaneSurface {
             normal_world: n,
             friction: self.friction,
         }
-    }
-    fn is_smooth(&self) -> bool {
-        true
     }
 }

@@ -2,7 +2,7 @@
 //! integrator owns stepping, with `dt` always passed in.
 //!
 //! Chosen by measurement (`tests/sim_integrator.rs --nocapture`, errors of F_RMS and LTR_max
-//! against RK4 at 1 ms; `benches/sim.rs`): classic RK4, 5 ms up to 20 m/s and subdivided in
+//! against RK4 at 1 ms; `benches/sim.rs`): classic RK4, 10 ms up to 10 m/s and subdivided in
 //! proportion to speed above (`SimOptions::step_reference_speed_mps`), is the default.
 //!
 //! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms |
@@ -14,7 +14,8 @@
 //!
 //! (largest of the two errors). The smooth-road response is resolved at 10 ms; what needs
 //! small steps is the road profile under a fast wheel: at 50 m/s the ISO band's shortest
-//! wavelength (0.35 m) passes in 7 ms. Hence a step bounded by the travel per step (0.1 m: 5 ms ≤ 20 m/s, 2.5 ms ≤ 40 m/s, …).
+//! wavelength (0.35 m) passes in 7 ms. Hence a step bounded by the travel per step (0.1 m: 10 ms ≤ 10 m/s, 5 ms ≤ 20 m/s,
+//! 2.5 ms ≤ 40 m/s, …), which also keeps the slip lags inside RK4's stability bound.
 //! Heun costs half as much per step but needs 2–4 × the steps for the same error on rough
 //! roads. The model keeps every stiff mode explicit-friendly (wheel spin through a slip
 //! relaxation state, rate-limited brake regularisation, see `vehicle::body`): the largest

@@ -49,9 +49,10 @@ pub struct RunSpec {
     pub initial_speed_mps: f64,
     /// Initial lateral offset of the CG from the lane centre, m, left +. Default 0.
     pub initial_lateral_offset_m: f64,
-    /// Integrator step at speeds up to 20 m/s, s; must divide T = 0.01 s. Above, the run
-    /// subdivides it in proportion to speed (`SimOptions::step_reference_speed_mps`).
-    /// Default 0.005 (chosen by measurement, see [`integrator`]).
+    /// Integrator step at speeds up to 10 m/s, s; must divide T = 0.01 s. Above, the run
+    /// subdivides it in proportion to speed (`SimOptions::step_reference_speed_mps`), so a
+    /// wheel travels at most 0.1 m per step. Default 0.01 (chosen by measurement, see
+    /// [`integrator`]).
     pub step_s: f64,
     /// Longest simulated time, s. Default 600.
     pub max_time_s: f64,
@@ -66,7 +67,7 @@ impl Default for RunSpec {
             end_station_m: f64::INFINITY,
             initial_speed_mps: 20.0,
             initial_lateral_offset_m: 0.0,
-            step_s: 0.005,
+            step_s: 0.01,
             max_time_s: 600.0,
             model: ModelKind::Full,
         }

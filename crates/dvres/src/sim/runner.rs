@@ -42,8 +42,9 @@ pub struct SimOptions {
     /// Speed above which the step shrinks, m/s: each telemetry period uses
     /// `step_s / ceil(|v| / this)` so that a wheel travels at most `step_s × this` per step
     /// (0.1 m at the defaults) — the road profile's short wavelengths (ISO 8608 band up to
-    /// 2.83 cycle/m) need it, a smooth road ([`Surface::is_smooth`]) does not and never splits.
-    /// Default 20; `f64::INFINITY` disables.
+    /// 2.83 cycle/m) need it, and so does stability: the slip-angle lag of a lightly loaded
+    /// tire (σ ≥ 0.2·R0 ≈ 0.07 m) has eigenvalue v/σ, and RK4 needs |λ·h| < 2.78, i.e. a
+    /// travel per step under ≈ 0.2 m. Default 10; `f64::INFINITY` disables.
     /// Halving `step_s` halves every step, so the convergence check stays meaningful.
     pub step_reference_speed_mps: f64,
     /// Full model: apply the tires' aligning moments Mz to the body. Default true; false
@@ -61,7 +62,7 @@ impl Default for SimOptions {
             spin_sideslip_deg: 45.0,
             stall_speed_mps: 0.3,
             aligning_moment: true,
-            step_reference_speed_mps: 20.0,
+            step_reference_speed_mps: 10.0,
         }
     }
 }
@@ -517,15 +518,12 @@ fn drive<P: Plant>(
         }
         model.set_controls(&cmd, k.vx, &work);
         // Speed-dependent subdivision (see `SimOptions::step_reference_speed_mps`).
-        // A smooth road has no short wavelengths to resolve: the base step suffices.
-        let split = if !road.is_smooth()
-            && opts.step_reference_speed_mps.is_finite()
-            && opts.step_reference_speed_mps > 0.0
-        {
-            ((speed / opts.step_reference_speed_mps).ceil() as usize).clamp(1, 8)
-        } else {
-            1
-        };
+        let split =
+            if opts.step_reference_speed_mps.is_finite() && opts.step_reference_speed_mps > 0.0 {
+                ((speed / opts.step_reference_speed_mps).ceil() as usize).clamp(1, 8)
+            } else {
+                1
+            };
         let h = dt / split as f64;
         for j in 0..n_sub * split {
             integ.step(&*model, t + j as f64 * h, h, &mut state, &mut work);

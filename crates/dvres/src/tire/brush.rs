@@ -19,7 +19,7 @@
 //! Aligning moment: `Mz = −t_p·min(λ, 1)·Fy` — the full trail while the patch adheres,
 //! vanishing as the patch slides (a simplification of brush theory's trail, documented).
 
-use super::linear::{clamp_alpha, not_positive, positive};
+use super::linear::{clamp_alpha, not_positive, validate_slip_stiffness};
 use super::{CarcassParams, TireError, TireForces, TireInput};
 use serde::{Deserialize, Serialize};
 
@@ -52,15 +52,11 @@ impl Default for BrushTire {
 impl BrushTire {
     /// Checks every parameter (finite, stiffnesses > 0, trail ≥ 0).
     pub fn validate(&self) -> Result<(), TireError> {
-        positive("cornering_stiffness_npr", self.cornering_stiffness_npr)?;
-        positive("longitudinal_stiffness_n", self.longitudinal_stiffness_n)?;
-        if !(self.pneumatic_trail_m.is_finite() && self.pneumatic_trail_m >= 0.0) {
-            return Err(TireError::InvalidParameter {
-                field: "pneumatic_trail_m",
-                value: self.pneumatic_trail_m,
-                message: "must be finite and ≥ 0".into(),
-            });
-        }
+        validate_slip_stiffness(
+            self.cornering_stiffness_npr,
+            self.longitudinal_stiffness_n,
+            self.pneumatic_trail_m,
+        )?;
         self.carcass.validate()
     }
 

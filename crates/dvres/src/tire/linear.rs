@@ -40,15 +40,11 @@ impl Default for LinearTire {
 impl LinearTire {
     /// Checks every parameter (finite, stiffnesses > 0, trail ≥ 0).
     pub fn validate(&self) -> Result<(), TireError> {
-        positive("cornering_stiffness_npr", self.cornering_stiffness_npr)?;
-        positive("longitudinal_stiffness_n", self.longitudinal_stiffness_n)?;
-        if !(self.pneumatic_trail_m.is_finite() && self.pneumatic_trail_m >= 0.0) {
-            return Err(TireError::InvalidParameter {
-                field: "pneumatic_trail_m",
-                value: self.pneumatic_trail_m,
-                message: "must be finite and ≥ 0".into(),
-            });
-        }
+        validate_slip_stiffness(
+            self.cornering_stiffness_npr,
+            self.longitudinal_stiffness_n,
+            self.pneumatic_trail_m,
+        )?;
         self.carcass.validate()
     }
 
@@ -103,6 +99,25 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), TireError>
             message: "must be finite and > 0".into(),
         })
     }
+}
+
+/// Checks the parameters the linear and brush tires share: cornering stiffness > 0 (N/rad),
+/// longitudinal slip stiffness > 0 (N), pneumatic trail ≥ 0 (m), all finite.
+pub(crate) fn validate_slip_stiffness(
+    cornering_stiffness_npr: f64,
+    longitudinal_stiffness_n: f64,
+    pneumatic_trail_m: f64,
+) -> Result<(), TireError> {
+    positive("cornering_stiffness_npr", cornering_stiffness_npr)?;
+    positive("longitudinal_stiffness_n", longitudinal_stiffness_n)?;
+    if !(pneumatic_trail_m.is_finite() && pneumatic_trail_m >= 0.0) {
+        return Err(TireError::InvalidParameter {
+            field: "pneumatic_trail_m",
+            value: pneumatic_trail_m,
+            message: "must be finite and ≥ 0".into(),
+        });
+    }
+    Ok(())
 }
 
 /// True when `x` is not a positive number (≤ 0 or NaN).
