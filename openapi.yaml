@@ -241,6 +241,7 @@ paths:
                     point_mass_speed_kmh: 84.0
                     consistency: good
                     advisory_needed: true
+                    top_speed_limited: false
                     runs: 24
         "401":
           $ref: "#/components/responses/Unauthorized"
@@ -770,6 +771,9 @@ components:
                 enum: [good, fair, poor]
               advisory_needed:
                 type: boolean
+              top_speed_limited:
+                type: boolean
+                description: No criterion fails up to the top speed searched; the recommendation is that top speed.
               runs:
                 type: integer
     AuditReport:

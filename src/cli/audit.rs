@@ -138,7 +138,13 @@ pub fn summary_table(report: &AuditReport) -> String {
                 governed,
                 fmt_opt(c.curve.posted_speed_kmh),
                 fmt_opt(c.curve.design_speed_kmh),
-                if r.advisory_needed { "ADVISORY" } else { "" }
+                if r.advisory_needed {
+                    "ADVISORY"
+                } else if r.top_speed_limited {
+                    "(vehicle top speed)"
+                } else {
+                    ""
+                }
             );
         }
     }

@@ -122,7 +122,7 @@ pub fn render_with_plan(
 }
 
 /// The CSV header (column order is contract for scripts; columns may be added at the end).
-pub const CSV_COLUMNS: [&str; 31] = [
+pub const CSV_COLUMNS: [&str; 32] = [
     "curve_no",
     "start_station_m",
     "end_station_m",
@@ -143,6 +143,7 @@ pub const CSV_COLUMNS: [&str; 31] = [
     "point_mass_speed_kmh",
     "consistency",
     "advisory_needed",
+    "top_speed_limited",
     "at_speed_kmh",
     "f_max_n",
     "f_rms_n",
@@ -212,6 +213,7 @@ fn csv(report: &AuditReport) -> String {
                 opt(r.point_mass_speed_kmh),
                 name_of(&r.consistency),
                 r.advisory_needed.to_string(),
+                r.top_speed_limited.to_string(),
                 opt(at.map(|m| m.speed_kmh)),
                 opt(at.map(|m| m.f_max_n)),
                 opt(at.map(|m| m.f_rms_n)),
@@ -268,6 +270,7 @@ fn result_summary(r: &CurveResult) -> Value {
         "recommended_speed_kmh": r.recommended_speed_kmh,
         "governing_criterion": r.governing_criterion,
         "advisory_needed": r.advisory_needed,
+        "top_speed_limited": r.top_speed_limited,
         "consistency": r.consistency,
         "limits": r.limits,
         "point_mass_speed_kmh": r.point_mass_speed_kmh,

@@ -55,6 +55,7 @@ pub(crate) fn sample_report() -> AuditReport {
         point_mass_speed_kmh: Some(84.0),
         consistency: Consistency::Good,
         advisory_needed: advisory,
+        top_speed_limited: false,
         at_posted_speed: Some(RunMetrics {
             speed_kmh: 80.0,
             f_max_n: 5000.0,
@@ -130,7 +131,7 @@ fn csv_has_one_row_per_curve_vehicle_and_condition_with_quoted_names() {
     assert_eq!(lines.len(), 4, "header + 3 results");
     assert_eq!(lines[0], CSV_COLUMNS.join(","));
     assert!(lines[1].starts_with(
-        "1,100,400,left,287,0.054,80,80,suv,dry,75,comfort,152,,160,84,120.5,84,good,true,80,"
+        "1,100,400,left,287,0.054,80,80,suv,dry,75,comfort,152,,160,84,120.5,84,good,true,false,80,"
     ));
     assert!(lines[2].contains(",\"my,van\",wet,85,"), "{}", lines[2]);
     assert!(lines[3].starts_with("2,600,900,right,"));

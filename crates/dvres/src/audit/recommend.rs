@@ -42,6 +42,9 @@ pub struct Recommendation {
     pub recommended_speed_kmh: f64,
     /// The criterion that gives it.
     pub governing_criterion: Criterion,
+    /// True when no criterion fails up to the top of the search: the recommendation is that
+    /// top speed (the vehicle's, or `max_speed_kmh`), not a limit of the curve.
+    pub top_speed_limited: bool,
     /// Raw searches: side slip, rollover, lane departure, comfort, side friction.
     pub searches: [LimitSearch; 5],
 }
@@ -173,7 +176,8 @@ pub fn recommend<E>(
             }
         }
     }
-    if candidates.iter().all(|(_, s)| s.fail_kmh.is_none()) {
+    let top_speed_limited = candidates.iter().all(|(_, s)| s.fail_kmh.is_none());
+    if top_speed_limited {
         // Nothing fails up to the top speed: name the criterion closest to its limit there.
         let ev = cache.get(b.max_kmh)?;
         let ratios = [
@@ -209,6 +213,7 @@ pub fn recommend<E>(
         limits,
         recommended_speed_kmh: recommended.max(0.0),
         governing_criterion: best.0,
+        top_speed_limited,
         searches: [side_slip, rollover, lane, comfort, side_friction],
     })
 }

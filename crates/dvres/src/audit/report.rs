@@ -74,8 +74,14 @@ pub struct CurveResult {
     pub point_mass_speed_kmh: Option<f64>,
     /// Speed-differential consistency (Lamm et al. 1999) from the operating-speed profile.
     pub consistency: Consistency,
-    /// True when the recommended speed is below the posted (or, failing that, design) speed.
+    /// True when the recommended speed is below the posted (or, failing that, design) speed
+    /// and the curve, not the vehicle's top speed, sets it.
     pub advisory_needed: bool,
+    /// True when no criterion fails up to the top speed searched (the vehicle's top speed or
+    /// `assumptions.max_speed_kmh`): the recommended speed is that top speed, and
+    /// `governing_criterion` names the criterion closest to its limit there.
+    #[serde(default)]
+    pub top_speed_limited: bool,
     /// Metrics of the constant-speed run at the posted speed (or design speed), if any.
     pub at_posted_speed: Option<RunMetrics>,
     /// Closed-loop runs this result needed.

@@ -251,7 +251,9 @@ pub fn audit_cell(
         Err(e) => return Err(e),
     };
 
-    let advisory_needed = reference.is_some_and(|v| rec.recommended_speed_kmh < v);
+    // A vehicle whose own top speed is below the posted speed needs no curve advisory.
+    let advisory_needed =
+        !rec.top_speed_limited && reference.is_some_and(|v| rec.recommended_speed_kmh < v);
     Ok(CurveResult {
         vehicle: vehicle.id().to_string(),
         condition: condition.as_str().to_string(),
@@ -266,6 +268,7 @@ pub fn audit_cell(
         ),
         consistency: consistency_rating,
         advisory_needed,
+        top_speed_limited: rec.top_speed_limited,
         at_posted_speed,
         runs: runs_constant + 1,
     })
