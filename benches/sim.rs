@@ -11,7 +11,7 @@ mod sim_support;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use dvres::road::{PlaneSurface, Surface};
-use dvres::sim::open_loop::{OpenLoop, OpenLoopSpec, Signal, SpeedInput};
+use dvres::sim::open_loop::OpenLoop;
 use dvres::sim::{run_with, RunSpec, SimOptions};
 use dvres::vehicle::{classes, Vehicle};
 use sim_support::RoughPlane;
@@ -20,17 +20,7 @@ use sim_support::RoughPlane;
 const SIM_S: f64 = 4.0;
 
 fn corner(v: &Vehicle, road: &dyn Surface, speed: f64, sw_deg: f64) -> usize {
-    let spec = OpenLoopSpec {
-        steer_wheel_deg: Signal::Ramp {
-            start_s: 0.5,
-            start_value: 0.0,
-            rate_per_s: sw_deg,
-            end_value: sw_deg,
-        },
-        speed: SpeedInput::Hold,
-        kp_per_s: 1.0,
-        ki_per_s2: 0.3,
-    };
+    let spec = sim_support::ramp_steer(sw_deg);
     let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
     let run = RunSpec {
         start_station_m: 10.0,

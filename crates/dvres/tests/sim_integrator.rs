@@ -7,7 +7,7 @@
 mod sim_support;
 
 use dvres::road::{PlaneSurface, Surface};
-use dvres::sim::open_loop::{OpenLoop, OpenLoopSpec, Signal, SpeedInput};
+use dvres::sim::open_loop::OpenLoop;
 use dvres::sim::{run_with, IntegratorKind, RunSpec, SimOptions, Telemetry};
 use dvres::vehicle::{classes, Vehicle};
 use sim_support::RoughPlane;
@@ -36,17 +36,7 @@ fn corner(
     kind: IntegratorKind,
     fixed_step: bool,
 ) -> (Telemetry, f64) {
-    let spec = OpenLoopSpec {
-        steer_wheel_deg: Signal::Ramp {
-            start_s: 0.5,
-            start_value: 0.0,
-            rate_per_s: sw_deg,
-            end_value: sw_deg,
-        },
-        speed: SpeedInput::Hold,
-        kp_per_s: 1.0,
-        ki_per_s2: 0.3,
-    };
+    let spec = sim_support::ramp_steer(sw_deg);
     let mut c = OpenLoop::new(spec, v).expect("valid manoeuvre");
     let run = RunSpec {
         start_station_m: 10.0,
@@ -58,7 +48,11 @@ fn corner(
     let opts = SimOptions {
         integrator: kind,
         off_road_limit_m: 1e6,
-        step_reference_speed_mps: if fixed_step { f64::INFINITY } else { 20.0 },
+        step_reference_speed_mps: if fixed_step {
+            f64::INFINITY
+        } else {
+            SimOptions::default().step_reference_speed_mps
+        },
         ..SimOptions::default()
     };
     let t0 = std::time::Instant::now();

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use dvres::road::{CenterlinePoint, PlaneSurface, Surface, SurfacePoint};
+use dvres::sim::open_loop::{OpenLoopSpec, Signal, SpeedInput};
 use nalgebra::Vector3;
 
 /// A straight plane (like [`PlaneSurface`]) with a deterministic ISO 8608-like random
@@ -107,5 +108,21 @@ impl Surface for RoughPlane {
         )
         .normalize();
         p
+    }
+}
+
+/// The cornering manoeuvre of the speed and convergence checks: steering-wheel angle ramped
+/// from 0 to `sw_deg` degrees in 1 s from t = 0.5 s, speed held by the open-loop PI.
+pub fn ramp_steer(sw_deg: f64) -> OpenLoopSpec {
+    OpenLoopSpec {
+        steer_wheel_deg: Signal::Ramp {
+            start_s: 0.5,
+            start_value: 0.0,
+            rate_per_s: sw_deg,
+            end_value: sw_deg,
+        },
+        speed: SpeedInput::Hold,
+        kp_per_s: 1.0,
+        ki_per_s2: 0.3,
     }
 }
