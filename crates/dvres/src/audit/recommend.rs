@@ -280,6 +280,21 @@ mod tests {
     }
 
     #[test]
+    fn a_vehicle_whose_top_speed_is_below_every_limit_is_flagged_top_speed_limited() {
+        // G31 dry: comfort fails near 83 km/h; a 60 km/h vehicle never reaches it.
+        let (r, e, mu) = (287.0, 0.054, 0.82);
+        let mut slow = inputs(r, e, mu);
+        slow.bounds.max_kmh = 60.0;
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, mu, 1.0 / 1.2)));
+        let rec = recommend(&mut cache, &slow, 5.0).expect("runs");
+        assert!(rec.top_speed_limited);
+        assert_eq!(rec.recommended_speed_kmh, 60.0);
+        let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, mu, 1.0 / 1.2)));
+        let rec = recommend(&mut cache, &inputs(r, e, mu), 5.0).expect("runs");
+        assert!(!rec.top_speed_limited, "comfort limits the 160 km/h search");
+    }
+
+    #[test]
     fn point_mass_g31_on_ice_is_governed_by_side_friction_at_the_margin_speed() {
         let (r, e, mu) = (287.0, 0.054, 0.1);
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, mu, 1.0 / 1.2)));
