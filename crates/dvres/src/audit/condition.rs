@@ -115,4 +115,7 @@ impl Surface for ConditionSurface<'_> {
         }
         p
     }
+    fn profile_spacing_m(&self) -> Option<f64> {
+        self.inner.profile_spacing_m()
+    }
 }

@@ -557,4 +557,8 @@ impl Surface for Road {
             friction: if left { fl } else { fr },
         }
     }
+
+    fn profile_spacing_m(&self) -> Option<f64> {
+        self.profile.as_ref().map(TrackProfile::spacing_m)
+    }
 }

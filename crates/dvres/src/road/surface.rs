@@ -61,6 +61,14 @@ pub trait Surface: Send + Sync {
     /// The surface under world point (`x_m`, `y_m`). `station_hint_m` is a nearby station
     /// (the previous answer for that wheel) from which the projection starts.
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint;
+    /// Spacing of the road's elevation profile under the wheels, m: the unevenness a wheel
+    /// meets changes over this distance (a measured or ISO 8608 profile), so the simulation
+    /// must resolve it. `None` (the default) for a surface whose height varies only with the
+    /// alignment (cross slope and grade over tens of metres); such a road needs no step
+    /// subdivision with speed. A `Surface` with roughness must override it.
+    fn profile_spacing_m(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// A uniform straight road along the world x axis: constant cross slope, grade and friction,

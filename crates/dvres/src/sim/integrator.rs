@@ -80,11 +80,31 @@ impl Integrator {
         state: &mut [f64],
         work: &mut S::Work,
     ) {
+        self.begin(sys, t_s, state, work);
+        self.finish(sys, t_s, dt_s, state, work);
+    }
+
+    /// The first stage of a step: the derivative at (`t_s`, `state`). It leaves `work` holding
+    /// the model's outputs at exactly that state (what a telemetry row records), so a caller
+    /// that needs them does not evaluate the model a second time. Follow with [`Self::finish`].
+    pub fn begin<S: System>(&mut self, sys: &S, t_s: f64, state: &[f64], work: &mut S::Work) {
+        sys.derivatives(t_s, state, &mut self.k1, work);
+    }
+
+    /// The rest of the step begun by [`Self::begin`] at the same `t_s` and `state`: advances
+    /// `state` to `t_s + dt_s`.
+    pub fn finish<S: System>(
+        &mut self,
+        sys: &S,
+        t_s: f64,
+        dt_s: f64,
+        state: &mut [f64],
+        work: &mut S::Work,
+    ) {
         let n = state.len();
         match self.kind {
             IntegratorKind::Rk4 => {
                 let h2 = 0.5 * dt_s;
-                sys.derivatives(t_s, state, &mut self.k1, work);
                 axpy(&mut self.tmp, state, h2, &self.k1);
                 sys.derivatives(t_s + h2, &self.tmp, &mut self.k2, work);
                 axpy(&mut self.tmp, state, h2, &self.k2);
@@ -97,7 +117,6 @@ impl Integrator {
                 }
             }
             IntegratorKind::Heun => {
-                sys.derivatives(t_s, state, &mut self.k1, work);
                 axpy(&mut self.tmp, state, dt_s, &self.k1);
                 sys.derivatives(t_s + dt_s, &self.tmp, &mut self.k2, work);
                 for (i, x) in state.iter_mut().enumerate().take(n) {

@@ -39,12 +39,14 @@ pub struct SimOptions {
     pub spin_sideslip_deg: f64,
     /// Forward speed below which the run ends `Stalled` (after 1 s), m/s. Default 0.3.
     pub stall_speed_mps: f64,
-    /// Speed above which the step shrinks, m/s: each telemetry period uses
-    /// `step_s / ceil(|v| / this)` so that a wheel travels at most `step_s × this` per step
-    /// (0.1 m at the defaults) — the road profile's short wavelengths (ISO 8608 band up to
-    /// 2.83 cycle/m) need it, and so does stability: the slip-angle lag of a lightly loaded
-    /// tire (σ ≥ 0.2·R0 ≈ 0.07 m) has eigenvalue v/σ, and RK4 needs |λ·h| < 2.78, i.e. a
-    /// travel per step under ≈ 0.2 m. Default 10; `f64::INFINITY` disables.
+    /// Speed above which the step shrinks on a road with an elevation profile, m/s: each
+    /// telemetry period uses `step_s / ceil(|v| / this)` so that a wheel travels at most
+    /// `step_s × this` per step (0.1 m at the defaults) — the road profile's short
+    /// wavelengths (ISO 8608 band up to 2.83 cycle/m) need it. A surface without a profile
+    /// ([`Surface::profile_spacing_m`] `None`) keeps `step_s` at every speed: its height
+    /// changes over tens of metres, and the one fast mode that speed brings, the slip lag of
+    /// a lightly loaded tire (eigenvalue v/σ), is held inside RK4's reach by the full model
+    /// ([`FullModel::set_step_s`]). Default 10; `f64::INFINITY` disables.
     /// Halving `step_s` halves every step, so the convergence check stays meaningful.
     pub step_reference_speed_mps: f64,
     /// Full model: apply the tires' aligning moments Mz to the body. Default true; false
@@ -89,6 +91,8 @@ trait Plant: System {
     /// Appends this row's LTR and tire channels.
     fn push_tires(&self, work: &Self::Work, kin: &Kin, tel: &mut Telemetry);
     fn channels(&self) -> (usize, Vec<TireChannels>);
+    /// The integrator step about to be used, s (the full model floors its slip lags by it).
+    fn set_step_s(&mut self, _step_s: f64) {}
 }
 
 impl Plant for FullModel<'_> {
@@ -101,6 +105,9 @@ impl Plant for FullModel<'_> {
             speed_mps,
         );
         self.update_relaxation(work);
+    }
+    fn set_step_s(&mut self, step_s: f64) {
+        FullModel::set_step_s(self, step_s);
     }
     fn kin(&self, x: &[f64], w: &FullWork) -> Kin {
         let uq = UnitQuaternion::new_normalize(Quaternion::new(x[6], x[3], x[4], x[5]));
@@ -410,13 +417,18 @@ fn drive<P: Plant>(
     ] {
         col.reserve(rows);
     }
+    let profiled = road.profile_spacing_m().is_some();
     let mut hint = start;
     let mut cmd = Command::default();
     let mut row: u64 = 0;
+    // The first observation needs the model's outputs at the initial state. Afterwards each
+    // row's outputs come from the first stage of its own step (`Integrator::begin`, at the
+    // exact state with the row's command held), and the driver observes the accelerations of
+    // the previous step's last stage (its state is the new one to O(h²)): four model
+    // evaluations per RK4 step, none extra for telemetry.
+    model.derivatives(0.0, &state, &mut scratch, &mut work);
     loop {
         let t = row as f64 * period;
-        // Outputs at this instant: one evaluation at the current state.
-        model.derivatives(t, &state, &mut scratch, &mut work);
         if let Some(i) = state.iter().position(|v| !v.is_finite()) {
             return Err(SimError::Diverged {
                 t_s: t,
@@ -455,19 +467,6 @@ fn drive<P: Plant>(
         } else {
             0.0
         };
-        tel.t_s.push(t);
-        tel.station_m.push(sp.station_m);
-        tel.x_m.push(k.x_m);
-        tel.y_m.push(k.y_m);
-        tel.speed_mps.push(k.vx);
-        tel.lateral_offset_m.push(sp.lateral_offset_m);
-        tel.ay_mps2.push(k.ay);
-        tel.yaw_rate_radps.push(k.yaw_rate);
-        tel.sideslip_deg.push(beta.to_degrees());
-        tel.roll_deg.push(k.roll_rad.to_degrees());
-        tel.pitch_deg.push(k.pitch_rad.to_degrees());
-        tel.steer_wheel_deg.push(cmd.steer_wheel_rad.to_degrees());
-        model.push_tires(&work, &k, &mut tel);
 
         let termination = if sp.station_m >= end {
             Some(Termination::EndReached)
@@ -486,46 +485,74 @@ fn drive<P: Plant>(
         } else {
             None
         };
+        // On the last row the command is held: its outputs are those of the state reached.
+        if termination.is_none() {
+            let obs = Observation {
+                t_s: t,
+                station_m: sp.station_m,
+                lateral_offset_m: sp.lateral_offset_m,
+                heading_error_rad: heading_err,
+                speed_mps: k.vx,
+                lateral_velocity_mps: k.vy,
+                yaw_rate_radps: k.yaw_rate,
+                ay_mps2: k.ay,
+                ax_mps2: k.ax,
+                x_m: k.x_m,
+                y_m: k.y_m,
+                yaw_rad: k.yaw_rad,
+                steer_wheel_rad: cmd.steer_wheel_rad,
+            };
+            cmd = controller.command(&obs, road, period);
+            if !(cmd.steer_wheel_rad.is_finite()
+                && cmd.drive_torque_nm.is_finite()
+                && cmd.brake_torque_nm.is_finite())
+            {
+                return Err(SimError::Diverged {
+                    t_s: t,
+                    what: format!("controller command is not finite: {cmd:?}"),
+                });
+            }
+            model.set_controls(&cmd, k.vx, &work);
+        }
+        // Speed-dependent subdivision on a profiled road (`SimOptions::step_reference_speed_mps`).
+        let split = if profiled
+            && opts.step_reference_speed_mps.is_finite()
+            && opts.step_reference_speed_mps > 0.0
+        {
+            ((speed / opts.step_reference_speed_mps).ceil() as usize).clamp(1, 8)
+        } else {
+            1
+        };
+        let h = dt / split as f64;
+        model.set_step_s(h);
+        // The row's outputs: the first stage of its step, at this state and command.
+        integ.begin(&*model, t, &state, &mut work);
+        let out = model.kin(&state, &work);
+        if !out.ay.is_finite() {
+            return Err(SimError::Diverged {
+                t_s: t,
+                what: format!("a_y {:.2} m/s² with the new command", out.ay),
+            });
+        }
+        tel.t_s.push(t);
+        tel.station_m.push(sp.station_m);
+        tel.x_m.push(k.x_m);
+        tel.y_m.push(k.y_m);
+        tel.speed_mps.push(k.vx);
+        tel.lateral_offset_m.push(sp.lateral_offset_m);
+        tel.ay_mps2.push(out.ay);
+        tel.yaw_rate_radps.push(k.yaw_rate);
+        tel.sideslip_deg.push(beta.to_degrees());
+        tel.roll_deg.push(k.roll_rad.to_degrees());
+        tel.pitch_deg.push(k.pitch_rad.to_degrees());
+        tel.steer_wheel_deg.push(cmd.steer_wheel_rad.to_degrees());
+        model.push_tires(&work, &out, &mut tel);
         if let Some(term) = termination {
             tel.termination = term;
             return Ok(tel);
         }
-
-        let obs = Observation {
-            t_s: t,
-            station_m: sp.station_m,
-            lateral_offset_m: sp.lateral_offset_m,
-            heading_error_rad: heading_err,
-            speed_mps: k.vx,
-            lateral_velocity_mps: k.vy,
-            yaw_rate_radps: k.yaw_rate,
-            ay_mps2: k.ay,
-            ax_mps2: k.ax,
-            x_m: k.x_m,
-            y_m: k.y_m,
-            yaw_rad: k.yaw_rad,
-            steer_wheel_rad: cmd.steer_wheel_rad,
-        };
-        cmd = controller.command(&obs, road, period);
-        if !(cmd.steer_wheel_rad.is_finite()
-            && cmd.drive_torque_nm.is_finite()
-            && cmd.brake_torque_nm.is_finite())
-        {
-            return Err(SimError::Diverged {
-                t_s: t,
-                what: format!("controller command is not finite: {cmd:?}"),
-            });
-        }
-        model.set_controls(&cmd, k.vx, &work);
-        // Speed-dependent subdivision (see `SimOptions::step_reference_speed_mps`).
-        let split =
-            if opts.step_reference_speed_mps.is_finite() && opts.step_reference_speed_mps > 0.0 {
-                ((speed / opts.step_reference_speed_mps).ceil() as usize).clamp(1, 8)
-            } else {
-                1
-            };
-        let h = dt / split as f64;
-        for j in 0..n_sub * split {
+        integ.finish(&*model, t, h, &mut state, &mut work);
+        for j in 1..n_sub * split {
             integ.step(&*model, t + j as f64 * h, h, &mut state, &mut work);
         }
         row += 1;

@@ -54,6 +54,11 @@ const SPIN_EPS_RADPS: f64 = 0.5;
 /// up to ≈ 8 ms). ε is widened per station to `T_b·τ/J` when needed: full brake pressure on a
 /// car front wheel fades below ≈ 3 m/s wheel speed, which a road audit never reaches braking.
 const BRAKE_TAU_S: f64 = 0.003;
+/// Integrator step over the shortest time constant a slip lag may have, [`FullModel::set_step_s`].
+/// A lag `σ/|v|` is a real eigenvalue `−|v|/σ`; explicit RK4 is stable for `|λ·h| < 2.78` and
+/// accurate to a few per cent of the lag's own response at 2 (the residual is damped, never
+/// amplified). Default 2.
+pub const LAG_STEP_RATIO: f64 = 2.0;
 
 /// Offsets of the state vector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -172,6 +177,8 @@ pub struct FullModel<'a> {
     sigma_a_m: Vec<f64>,
     /// Whether the tires' aligning moments act on the body (yaw). Default true.
     aligning_moment: bool,
+    /// Shortest time constant of the slip lags, s: `step / LAG_STEP_RATIO` (0 until a step is set).
+    min_lag_s: f64,
     gravity_world: Vector3<f64>,
 }
 
@@ -196,6 +203,7 @@ impl<'a> FullModel<'a> {
                 .map(|t| v.tire.relaxation_length_m(t.static_fz_n))
                 .collect(),
             aligning_moment: true,
+            min_lag_s: 0.0,
             gravity_world: Vector3::new(0.0, 0.0, -G_MPS2),
         }
     }
@@ -243,6 +251,17 @@ impl<'a> FullModel<'a> {
     /// changes by the pneumatic-trail moment, ≈ 1–3 % of the axle moments.
     pub fn set_aligning_moment(&mut self, on: bool) {
         self.aligning_moment = on;
+    }
+
+    /// Tells the model the integrator step `step_s`, s: each slip lag's time constant is held
+    /// at or above `step_s / LAG_STEP_RATIO`, i.e. the relaxation lengths used are
+    /// `max(σ, |v_x|·step_s / LAG_STEP_RATIO)`. Only a lightly loaded tire at speed is affected
+    /// (σα of a car tire at its nominal load is 0.4–0.6 m; at 25 m/s and 10 ms the floor is
+    /// 0.125 m): its lag is then a few milliseconds longer than the tire's own, which leaves
+    /// the forces of a curve unchanged (the convergence check of `tests/sim_integrator.rs`)
+    /// and lets RK4 take a 10 ms step at any speed. 0 (the default) applies no floor.
+    pub fn set_step_s(&mut self, step_s: f64) {
+        self.min_lag_s = step_s.max(0.0) / LAG_STEP_RATIO;
     }
 
     /// Updates the held relaxation lengths from the loads of the latest evaluation.
@@ -377,11 +396,13 @@ impl System for FullModel<'_> {
                 let q_lag = x[lay.alpha(t)];
                 let alpha_lag = q_lag.atan();
                 let kappa_lag = x[lay.kappa(t)];
-                let sigma_a = self.sigma_a_m[t];
+                let sigma_floor = vx.abs() * self.min_lag_s;
+                let sigma_a = self.sigma_a_m[t].max(sigma_floor);
+                let sigma_x = ts.sigma_x_m.max(sigma_floor);
                 dx[lay.alpha(t)] = (-vy - vx.abs() * q_lag) / sigma_a;
                 let r_loaded = (v.r0_m - pen.max(0.0)).max(0.3 * v.r0_m);
                 let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
-                dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / ts.sigma_x_m;
+                dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / sigma_x;
 
                 let input = TireInput {
                     fz_n: fz,

@@ -79,6 +79,9 @@ impl RoughPlane {
 }
 
 impl Surface for RoughPlane {
+    fn profile_spacing_m(&self) -> Option<f64> {
+        Some(self.spacing_m)
+    }
     fn start_station_m(&self) -> f64 {
         0.0
     }
