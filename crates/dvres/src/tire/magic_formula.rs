@@ -89,6 +89,7 @@
 //! the lag equation stiff.
 
 use super::linear::{clamp_alpha, not_positive};
+use super::series::{atan_mf, cos_mf, sin_mf};
 use super::tir_file::TirFile;
 use super::{TireError, TireForces, TireInput};
 use serde::{Deserialize, Serialize};
@@ -257,14 +258,14 @@ pub struct Pac2002 {
 #[inline]
 fn magic(b: f64, c: f64, d: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
-    d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
+    d * sin_mf(c * atan_mf(bx - e * (bx - atan_mf(bx))))
 }
 
 /// The weighting function `cos(C·atan(B·x − E·(B·x − atan(B·x))))` of combined slip.
 #[inline]
 fn weight(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    cos_mf(c * atan_mf(bx - e * (bx - atan_mf(bx))))
 }
 
 /// cos(atan x) = 1/√(1 + x²).
@@ -749,7 +750,7 @@ impl Pac2002 {
         let dvyk = muy * fz * (self.rvy1 + self.rvy2 * dfz + self.rvy3 * gamma_y);
         let svyk = if dvyk != 0.0 && kappa != 0.0 {
             dvyk * cos_atan(self.rvy4 * alpha)
-                * (self.rvy5 * (self.rvy6 * kappa).atan()).sin()
+                * sin_mf(self.rvy5 * atan_mf(self.rvy6 * kappa))
                 * self.lvyka
         } else {
             0.0
@@ -759,7 +760,7 @@ impl Pac2002 {
         // --- aligning moment (4.E31–4.E49, 4.E71–4.E78)
         let mz = if MOMENT {
             let gamma_z = gamma * self.lgaz;
-            let cos_alpha = alpha.cos();
+            let cos_alpha = cos_mf(alpha);
             let sht = self.qhz1 + self.qhz2 * dfz + (self.qhz3 + self.qhz4 * dfz) * gamma_z;
             let alpha_t = alpha + sht;
             let lky_lmuy = self.lky / lmuy;

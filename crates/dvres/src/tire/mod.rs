@@ -31,6 +31,7 @@ pub mod brush;
 pub mod burckhardt;
 pub mod linear;
 pub mod magic_formula;
+pub(crate) mod series;
 pub mod tir_file;
 
 pub use brush::BrushTire;

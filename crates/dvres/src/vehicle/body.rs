@@ -43,6 +43,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use super::Vehicle;
 use crate::road::Surface;
 use crate::sim::integrator::System;
+use crate::tire::series::{asin_mf, atan_mf};
 use crate::tire::TireInput;
 use crate::units::G_MPS2;
 
@@ -387,14 +388,14 @@ impl System for FullModel<'_> {
                 let vx = v_contact_world.dot(&ex);
                 let vy = v_contact_world.dot(&ey);
                 let spin_axis = rm * Vector3::new(-sd, cd, 0.0);
-                let camber = spin_axis.dot(&n).clamp(-1.0, 1.0).asin();
+                let camber = asin_mf(spin_axis.dot(&n).clamp(-1.0, 1.0));
 
                 // Lateral lag as a contact deflection, state q = tan α' (Pacejka 2012 §7.2):
                 // σα·dq/dt = −v_y − |v_x|·q. At speed this is |v_x|/σα·(tan α − q), i.e. the
                 // brief's first-order lag on the slip angle; at standstill it is a spring that
                 // holds the vehicle instead of a division by a vanishing speed.
                 let q_lag = x[lay.alpha(t)];
-                let alpha_lag = q_lag.atan();
+                let alpha_lag = atan_mf(q_lag);
                 let kappa_lag = x[lay.kappa(t)];
                 let sigma_floor = vx.abs() * self.min_lag_s;
                 let sigma_a = self.sigma_a_m[t].max(sigma_floor);
