@@ -188,7 +188,7 @@ fn halving_the_step_changes_f_rms_and_ltr_max_by_less_than_half_a_percent_smooth
 
 #[test]
 fn halving_the_step_changes_f_rms_and_ltr_max_by_less_than_half_a_percent_on_a_class_c_road() {
-    // 45 m/s: the default step is subdivided (travel per step ≤ 0.1 m).
+    // 45 m/s: the default step is subdivided (travel per step ≤ 0.25 m).
     halving(
         &classes::builtin("suv").expect("class"),
         &RoughPlane::class_c(600.0, 3),

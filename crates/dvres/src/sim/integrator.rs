@@ -2,26 +2,27 @@
 //! integrator owns stepping, with `dt` always passed in.
 //!
 //! Chosen by measurement (`tests/sim_integrator.rs --nocapture`, errors of F_RMS and LTR_max
-//! against RK4 at 1 ms; `benches/sim.rs`): classic RK4, 10 ms up to 10 m/s and subdivided in
-//! proportion to speed above (`SimOptions::step_reference_speed_mps`), is the default.
+//! against RK4 at 1 ms; `benches/sim.rs`): classic RK4 at 10 ms is the default. On a road
+//! with an elevation profile the step is subdivided above 25 m/s
+//! (`SimOptions::step_reference_speed_mps`), so that a wheel travels at most 0.25 m per step.
 //!
 //! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms |
 //! |---|---|---|---|---|---|
-//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0014 % |
-//! | suv ISO 8608 C, 25 m/s | 0.007 % | 0.11 % | 2.2 % | 0.24 % | 0.48 % |
-//! | suv ISO 8608 C, 50 m/s | 0.012 % | 8.2 % | 38 % | 0.18 % | 16.6 % |
-//! | heavy_duty ISO C, 7 m/s, 630° | 0.002 % | 0.011 % | 0.017 % | 0.010 % | 0.008 % |
+//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % |
+//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % |
+//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % |
+//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % |
 //!
 //! (largest of the two errors). The smooth-road response is resolved at 10 ms; what needs
-//! small steps is the road profile under a fast wheel: at 50 m/s the ISO band's shortest
-//! wavelength (0.35 m) passes in 7 ms. Hence a step bounded by the travel per step (0.1 m: 10 ms ≤ 10 m/s, 5 ms ≤ 20 m/s,
-//! 2.5 ms ≤ 40 m/s, …), which also keeps the slip lags inside RK4's stability bound.
-//! Heun costs half as much per step but needs 2–4 × the steps for the same error on rough
-//! roads. The model keeps every stiff mode explicit-friendly (wheel spin through a slip
-//! relaxation state, rate-limited brake regularisation, see `vehicle::body`): the largest
-//! eigenvalues are the wheel-hop modes (≈ 70 rad/s car, ≈ 150 rad/s heavy) and the slip lags
-//! (|v|/σ ≤ 300 s⁻¹), inside RK4's stability bound |λ·dt| < 2.78 at the steps used; a hard
-//! stop through lock-up runs stably even at 10 ms (`tests/sim_run.rs`).
+//! smaller steps is the road profile under a fast wheel: at 50 m/s a 10 ms step covers 0.5 m,
+//! longer than the ISO 8608 band's shortest wavelength (0.35 m), and LTR_max is off by
+//! 1.75 %; at 0.25 m per step (its stages 0.125 m apart) it is within 0.4 %. The stiff modes
+//! are kept explicit-friendly in the model: wheel spin through a slip relaxation state,
+//! rate-limited brake regularisation, and slip lags whose time constant is floored at half
+//! the step (`vehicle::body::LAG_STEP_RATIO`) — a lightly loaded tire's lag |v|/σ would
+//! otherwise leave RK4's stability bound |λ·dt| < 2.78 above ≈ 20 m/s. The largest remaining
+//! eigenvalues are the wheel-hop modes (≈ 70 rad/s car, ≈ 150 rad/s heavy); a hard stop
+//! through lock-up runs stably at 10 ms (`tests/sim_run.rs`).
 
 use serde::{Deserialize, Serialize};
 

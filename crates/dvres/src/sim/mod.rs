@@ -49,9 +49,9 @@ pub struct RunSpec {
     pub initial_speed_mps: f64,
     /// Initial lateral offset of the CG from the lane centre, m, left +. Default 0.
     pub initial_lateral_offset_m: f64,
-    /// Integrator step at speeds up to 10 m/s, s; must divide T = 0.01 s. Above, the run
-    /// subdivides it in proportion to speed (`SimOptions::step_reference_speed_mps`), so a
-    /// wheel travels at most 0.1 m per step. Default 0.01 (chosen by measurement, see
+    /// Integrator step, s; must divide T = 0.01 s. On a road with an elevation profile the
+    /// run subdivides it above 25 m/s (`SimOptions::step_reference_speed_mps`), so a wheel
+    /// travels at most 0.25 m per step. Default 0.01 (chosen by measurement, see
     /// [`integrator`]).
     pub step_s: f64,
     /// Longest simulated time, s. Default 600.

@@ -41,12 +41,13 @@ pub struct SimOptions {
     pub stall_speed_mps: f64,
     /// Speed above which the step shrinks on a road with an elevation profile, m/s: each
     /// telemetry period uses `step_s / ceil(|v| / this)` so that a wheel travels at most
-    /// `step_s × this` per step (0.1 m at the defaults) — the road profile's short
-    /// wavelengths (ISO 8608 band up to 2.83 cycle/m) need it. A surface without a profile
+    /// `step_s × this` per step (0.25 m at the defaults, so the integrator's stages sample
+    /// the profile every 0.125 m) — the road profile's short wavelengths (ISO 8608 band up to
+    /// 2.83 cycle/m) need it (table in [`crate::sim::integrator`]). A surface without a profile
     /// ([`Surface::profile_spacing_m`] `None`) keeps `step_s` at every speed: its height
     /// changes over tens of metres, and the one fast mode that speed brings, the slip lag of
     /// a lightly loaded tire (eigenvalue v/σ), is held inside RK4's reach by the full model
-    /// ([`FullModel::set_step_s`]). Default 10; `f64::INFINITY` disables.
+    /// ([`FullModel::set_step_s`]). Default 25; `f64::INFINITY` disables.
     /// Halving `step_s` halves every step, so the convergence check stays meaningful.
     pub step_reference_speed_mps: f64,
     /// Full model: apply the tires' aligning moments Mz to the body. Default true; false
@@ -64,7 +65,7 @@ impl Default for SimOptions {
             spin_sideslip_deg: 45.0,
             stall_speed_mps: 0.3,
             aligning_moment: true,
-            step_reference_speed_mps: 10.0,
+            step_reference_speed_mps: 25.0,
         }
     }
 }
