@@ -1,14 +1,15 @@
 //! `roadaudit simulate FILE --vehicle V --speed-kmh S [--condition C] [--out telemetry.csv] [--open-loop SPEC.json]
 //! [--from-m S0] [--to-m S1]`: one run's full telemetry as the contract CSV (DESIGN §7).
 //!
-//! Closed loop (default): the audit's driver at constant target speed, from the start of the
+//! Closed loop (default): the audit's driver ([`PreviewDriver::for_vehicle`], the same
+//! construction as the audit's runs) at constant target speed, from the start of the
 //! road (or `--from-m`) to its end (or `--to-m`), starting at the target speed. With
 //! `--open-loop`, the manoeuvre of an `OpenLoopSpec` JSON file drives instead.
 
 use std::path::PathBuf;
 
 use dvres::audit::{Condition, ConditionSurface};
-use dvres::driver::{DriverParams, DriverVehicle, PreviewDriver, SpeedMode};
+use dvres::driver::{PreviewDriver, SpeedMode};
 use dvres::road::Surface;
 use dvres::sim::{
     self, open_loop::OpenLoop, open_loop::OpenLoopSpec, Controller, ModelKind, RunSpec,
@@ -87,9 +88,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             )
         }
         None => Box::new(
-            PreviewDriver::new(
-                DriverVehicle::from_vehicle(&vehicle),
-                DriverParams::default(),
+            PreviewDriver::for_vehicle(
+                &vehicle,
                 SpeedMode::Constant {
                     target_speed_mps: speed_mps,
                 },

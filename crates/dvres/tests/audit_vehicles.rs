@@ -1,6 +1,7 @@
 //! The vehicle classes against each other on one sharp curve (R 60 m, e 4 %, 40 m
-//! transitions): heavy vehicles reach the rollover criterion (LTR ≥ 0.8, seed 003) at lower
-//! speeds than cars, and a car on ice is held back by side friction (seed 002 eq. 12).
+//! transitions, 3.5 m lane): heavy vehicles reach the rollover criterion (LTR ≥ 0.8, seed
+//! 003) at lower speeds than cars, the 79 t vehicle is held to its rollover limit and keeps
+//! its lane at low speed, and a car on ice is held back by side friction (seed 002 eq. 12).
 
 use std::sync::atomic::AtomicBool;
 
@@ -83,7 +84,7 @@ fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
 const LTR_LIMIT: f64 = 0.8;
 
 #[test]
-fn heavy_duty_and_truck_reach_the_rollover_criterion_at_lower_speeds_than_sedan_and_suv() {
+fn heavy_duty_truck_and_bus_reach_the_rollover_criterion_at_lower_speeds_than_sedan_and_suv() {
     let road = sharp_curve();
     let cars = [rollover_kmh(&road, "sedan"), rollover_kmh(&road, "suv")]
         .into_iter()
@@ -92,8 +93,65 @@ fn heavy_duty_and_truck_reach_the_rollover_criterion_at_lower_speeds_than_sedan_
     let heavy = rollover_kmh(&road, "heavy_duty")
         .expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
     let truck = rollover_kmh(&road, "truck").expect("the loaded truck reaches LTR 0.8");
+    let bus = rollover_kmh(&road, "bus").expect("the laden bus reaches LTR 0.8");
     assert!(heavy < cars, "heavy_duty {heavy} vs cars {cars}");
     assert!(truck < cars, "truck {truck} vs cars {cars}");
+    assert!(bus < cars, "bus {bus} vs cars {cars}");
+}
+
+/// Rounding step of the recommendation (`AuditOptions::speed_step_kmh` default).
+const SPEED_STEP_KMH: f64 = 5.0;
+
+/// Issue 4 must-show: on a dry sharp curve `heavy_duty` is held back by rollover, legitimately
+/// — its rollover limit lies below its comfort and lane-departure limits. Its recommendation
+/// is the rollover limit rounded down. The criterion named is `rollover`, or `side_friction`
+/// when that sits within the search tolerance below it: this vehicle rolls before any loaded
+/// tire slides, so its side-slip speed (DESIGN §6: the lowest outcome ≥ slight side slip) is
+/// the speed at which it rolls over, and the side-friction margin is a margin on rollover.
+#[test]
+fn heavy_duty_on_a_dry_sharp_curve_is_held_to_its_rollover_limit_not_to_comfort() {
+    let road = sharp_curve();
+    let r = cell(&road, "heavy_duty", Condition::Dry);
+    let l = &r.limits;
+    let rollover = l.rollover_kmh.expect("reaches LTR 0.8 below its top speed");
+    let comfort = l.comfort_kmh.expect("a comfort limit");
+    assert!(rollover < comfort, "{l:?}");
+    assert!(
+        rollover < l.lane_departure_kmh.unwrap_or(f64::INFINITY),
+        "{l:?}"
+    );
+    assert_eq!(
+        r.recommended_speed_kmh,
+        (rollover / SPEED_STEP_KMH).floor() * SPEED_STEP_KMH,
+        "{r:?}"
+    );
+    match r.governing_criterion {
+        Criterion::Rollover => {}
+        Criterion::SideFriction => {
+            let slip = l.side_slip_kmh.expect("a side-slip speed");
+            assert_eq!(
+                run_at(&road, "heavy_duty", slip).metrics.outcome,
+                Outcome::Rollover
+            );
+        }
+        other => panic!("governed by {other:?}: {r:?}"),
+    }
+}
+
+/// The 3.0 m wide vehicle has 0.25 m either side in the 3.5 m lane. A preview of 1.5
+/// wheelbases (15 m, once the audit's rule for long vehicles) made its driver cut the
+/// corner by 0.40 m at 30 km/h, so it "left its lane" at every speed (recommended 0).
+#[test]
+fn heavy_duty_holds_its_lane_at_30_kmh_on_the_sharp_curve() {
+    let road = sharp_curve();
+    let ev = run_at(&road, "heavy_duty", 30.0);
+    assert_eq!(ev.metrics.outcome, Outcome::None, "{:?}", ev.metrics);
+    let free = 0.5 * (3.5 - classes::builtin("heavy_duty").expect("class").width_m());
+    assert!(
+        ev.metrics.lateral_deviation_max_m < 0.5 * free,
+        "deviation {:.3} m of {free:.2} m free",
+        ev.metrics.lateral_deviation_max_m
+    );
 }
 
 /// One constant-speed closed-loop run through the curve, evaluated.

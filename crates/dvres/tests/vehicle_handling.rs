@@ -254,47 +254,92 @@ fn seed_001_single_track_circles_are_about_80_m_and_17_or_20_m() {
     assert!(brush180 > lin180, "the brush circle is the larger");
 }
 
-#[test]
-fn heavy_duty_runs_the_seed_003_cornering_case_stably_near_table_5() {
-    let v = classes::builtin("heavy_duty").expect("class");
-    // Seed 003 table 5 at 630°: LTR 0.46 at 7 m/s, 0.80 at 9 m/s.
-    for (speed, table5) in [(7.0, 0.46), (9.0, 0.80)] {
-        let spec = OpenLoopSpec {
-            steer_wheel_deg: Signal::Ramp {
-                start_s: 1.0,
-                start_value: 0.0,
-                rate_per_s: 210.0,
-                end_value: 630.0,
-            },
-            speed: SpeedInput::Hold,
-            kp_per_s: 2.0,
-            ki_per_s2: 1.0,
-        };
-        let mut c = OpenLoop::new(spec, &v).expect("valid");
-        let run = RunSpec {
-            initial_speed_mps: speed,
-            max_time_s: 12.0,
-            ..RunSpec::default()
-        };
-        let opts = SimOptions {
-            off_road_limit_m: 1e9,
-            spin_heading_deg: 1e9,
-            ..SimOptions::default()
-        };
-        let tel = run_with(&v, &PlaneSurface::default(), &mut c, &run, &opts).expect("stable run");
-        assert_eq!(tel.termination, Termination::Timeout);
-        let n = last(&tel);
-        eprintln!(
-            "heavy_duty {speed} m/s 630°: LTR {:.3} (table 5: {table5}), yaw rate {:.2}°/s, a_y {:.3} m/s², roll {:.2}°",
-            tel.ltr[n],
-            tel.yaw_rate_radps[n].to_degrees(),
-            tel.ay_mps2[n],
-            tel.roll_deg[n]
-        );
-        assert!(
-            (tel.ltr[n] - table5).abs() < 0.06,
-            "LTR {} vs table 5 {table5}",
-            tel.ltr[n]
-        );
+/// Seed 003 table 5: steady-cornering LTR of the 79 t vehicle by steering-wheel angle (rows,
+/// [`TABLE5_SW_DEG`]) and speed (columns, [`TABLE5_SPEEDS_MPS`]); 1.00 marks a rollover.
+const TABLE5_LTR: [[f64; 6]; 7] = [
+    [0.06, 0.14, 0.24, 0.27, 0.34, 0.48],
+    [0.08, 0.21, 0.34, 0.42, 0.52, 0.73],
+    [0.14, 0.27, 0.45, 0.57, 0.70, 1.00],
+    [0.17, 0.32, 0.56, 0.72, 1.00, 1.00],
+    [0.20, 0.39, 0.69, 1.00, 1.00, 1.00],
+    [0.23, 0.46, 0.80, 1.00, 1.00, 1.00],
+    [0.26, 0.51, 1.00, 1.00, 1.00, 1.00],
+];
+/// Speeds of table 5, m/s.
+const TABLE5_SPEEDS_MPS: [f64; 6] = [5.0, 7.0, 9.0, 10.0, 11.0, 13.0];
+/// Steering-wheel angles of table 5, degrees.
+const TABLE5_SW_DEG: [f64; 7] = [180.0, 270.0, 360.0, 450.0, 540.0, 630.0, 720.0];
+/// RMS error over the 29 cells where the seed's vehicle stays upright: as close as the
+/// seed's own response surface fits them (eq. 20, SSE 0.0266 over 29 points → RMS 0.030).
+const TABLE5_RMS_TOL: f64 = 0.03;
+/// Largest error of one upright cell.
+const TABLE5_CELL_TOL: f64 = 0.07;
+/// Where the seed's vehicle rolls over, ours rolls over too or is at least this near lift-off.
+const TABLE5_ROLLOVER_LTR: f64 = 0.9;
+
+/// Seed 003's cornering test: speed held by the PI, steering wheel ramped to `sw_deg` over 3 s
+/// (its stage 2, 25–28 s), then held; steady LTR = the mean |LTR| of the last second, or 1
+/// when the run ends in a rollover (roll > 50°, as the seed).
+fn table5_cell(v: &Vehicle, speed: f64, sw_deg: f64) -> f64 {
+    let spec = OpenLoopSpec {
+        steer_wheel_deg: Signal::Ramp {
+            start_s: 1.0,
+            start_value: 0.0,
+            rate_per_s: sw_deg / 3.0,
+            end_value: sw_deg,
+        },
+        speed: SpeedInput::Hold,
+        kp_per_s: 2.0,
+        ki_per_s2: 1.0,
+    };
+    let mut c = OpenLoop::new(spec, v).expect("valid");
+    let run = RunSpec {
+        initial_speed_mps: speed,
+        max_time_s: 14.0,
+        ..RunSpec::default()
+    };
+    let opts = SimOptions {
+        off_road_limit_m: 1e9,
+        spin_heading_deg: 1e9,
+        ..SimOptions::default()
+    };
+    let tel = run_with(v, &PlaneSurface::default(), &mut c, &run, &opts).expect("stable run");
+    match tel.termination {
+        Termination::Rollover => 1.0,
+        Termination::Timeout => {
+            let last_s = tel.len() - 100;
+            tel.ltr[last_s..].iter().map(|l| l.abs()).sum::<f64>() / 100.0
+        }
+        other => panic!("{speed} m/s {sw_deg}°: ended {other:?}"),
     }
+}
+
+#[test]
+fn heavy_duty_reproduces_seed_003_table_5_and_rolls_over_where_the_seed_does() {
+    let v = classes::builtin("heavy_duty").expect("class");
+    let (mut sq, mut n) = (0.0, 0);
+    for (row, &sw) in TABLE5_LTR.iter().zip(TABLE5_SW_DEG.iter()) {
+        let mut line = format!("{sw:>4}°");
+        for (&seed, &speed) in row.iter().zip(TABLE5_SPEEDS_MPS.iter()) {
+            let ours = table5_cell(&v, speed, sw);
+            line += &format!("  {ours:.2}/{seed:.2}");
+            if seed < 1.0 {
+                assert!(
+                    (ours - seed).abs() < TABLE5_CELL_TOL,
+                    "{speed} m/s {sw}°: LTR {ours:.3} vs table 5 {seed}"
+                );
+                sq += (ours - seed).powi(2);
+                n += 1;
+            } else {
+                assert!(
+                    ours >= TABLE5_ROLLOVER_LTR,
+                    "{speed} m/s {sw}°: the seed rolls over, ours LTR {ours:.3}"
+                );
+            }
+        }
+        eprintln!("{line}   (ours/seed)");
+    }
+    let rms = (sq / n as f64).sqrt();
+    eprintln!("RMS error over {n} upright cells: {rms:.4}");
+    assert!(rms < TABLE5_RMS_TOL, "RMS {rms:.4}");
 }

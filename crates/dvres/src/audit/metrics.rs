@@ -18,8 +18,9 @@
 //! that stalled or timed out: the driver lost the vehicle); `lane_departure` when
 //! |offset| + width/2 > lane_width/2 anywhere in the window, or off road;
 //! `slight_side_slip` when a tire's utilisation stays ≥ [`SLIP_UTILISATION`] for
-//! ≥ [`SLIP_HOLD_S`], or an axle's lateral force ΣFy/(Σμ·Fz) stays ≥ [`AXLE_SATURATION`]
-//! as long.
+//! ≥ [`SLIP_HOLD_S`] while it carries at least [`SLIP_MIN_LOAD_SHARE`] of its axle's mean
+//! tire load (a wheel that is lifting off belongs to the rollover test), or an axle's lateral
+//! force ΣFy/(Σμ·Fz) stays ≥ [`AXLE_SATURATION`] as long.
 
 use crate::audit::report::{Outcome, RunMetrics};
 use crate::road::{Curve, Direction, Surface};
@@ -32,6 +33,13 @@ pub const WHEEL_LIFT_LTR: f64 = 0.999;
 pub const ROLLOVER_HOLD_S: f64 = 0.5;
 /// Friction utilisation of a tire at its limit.
 pub const SLIP_UTILISATION: f64 = 0.98;
+/// Share of its axle's mean tire load below which a tire at its friction limit does not
+/// count as side slip: 0.1 (for single tires, the inner wheel of an axle at |LTR| ≥ 0.9).
+/// Such a wheel is lifting off — the rollover criterion's business — and any drive or
+/// brake torque spins it whatever the road's friction (measured: the inner front wheel of
+/// `heavy_duty` on the R 60 m curve of `tests/audit_vehicles.rs` at 45 km/h, 1.2 kN of its
+/// 32 kN static load, saturated by 0.9 kN of drive force while the vehicle held its lane).
+pub const SLIP_MIN_LOAD_SHARE: f64 = 0.1;
 /// Lateral utilisation of an axle (ΣFy / Σμ·Fz) at which the axle saturates: with load
 /// transfer and the Magic Formula's load sensitivity an axle peaks below 1.
 pub const AXLE_SATURATION: f64 = 0.95;
@@ -175,8 +183,16 @@ pub fn evaluate_run(
             }
             util_max = util_max.max(t.util[i]);
         }
-        if longest_run(rows.iter().map(|&i| t.util[i] >= SLIP_UTILISATION))
-            >= hold_rows(SLIP_HOLD_S)
+        let on_axle: Vec<&_> = tel.tires.iter().filter(|o| o.axle == t.axle).collect();
+        let loaded = |i: usize| {
+            let mean =
+                on_axle.iter().map(|o| o.fz_n[i].max(0.0)).sum::<f64>() / on_axle.len() as f64;
+            t.fz_n[i] >= SLIP_MIN_LOAD_SHARE * mean
+        };
+        if longest_run(
+            rows.iter()
+                .map(|&i| t.util[i] >= SLIP_UTILISATION && loaded(i)),
+        ) >= hold_rows(SLIP_HOLD_S)
         {
             tire_slip = true;
         }

@@ -10,7 +10,7 @@ use super::report::{
     Assumptions, AuditReport, Consistency, CurveReport, CurveResult, Outcome, RoadInfo, RunMetrics,
 };
 use super::{AuditError, AuditOptions, AuditPlan, Condition, ConditionSurface, Progress};
-use crate::driver::{DriverParams, DriverVehicle, LateralLaw, PreviewDriver, SpeedMode};
+use crate::driver::{PreviewDriver, SpeedMode};
 use crate::road::{Curve, Road, Surface};
 use crate::sim::{self, RunSpec, SimError, Telemetry};
 use crate::units::{kmh_to_mps, mps_to_kmh, TELEMETRY_PERIOD_S};
@@ -18,8 +18,6 @@ use crate::vehicle::Vehicle;
 
 /// Upper bound of runs per cell for the progress estimate: 5 criteria × 12 + posted + profile.
 const RUNS_PER_CELL_BOUND: u64 = 62;
-/// Shortest preview distance in wheelbases.
-const MIN_PREVIEW_WHEELBASES: f64 = 1.5;
 /// Operating-speed desired speed when the road gives neither posted nor design speed, km/h.
 const DEFAULT_DESIRED_SPEED_KMH: f64 = 100.0;
 
@@ -63,19 +61,8 @@ pub fn simulate_curve(
         model: options.model,
         ..RunSpec::default()
     };
-    let driver_vehicle = DriverVehicle::from_vehicle(vehicle);
-    let mut params = match mode {
-        SpeedMode::OperatingProfile { class, .. } => DriverParams::for_class(class),
-        SpeedMode::Constant { .. } => DriverParams::default(),
-    };
-    if let LateralLaw::Preview(p) = &mut params.lateral {
-        // A long vehicle's driver looks at least one and a half wheelbases ahead.
-        p.min_preview_m = p
-            .min_preview_m
-            .max(MIN_PREVIEW_WHEELBASES * driver_vehicle.wheelbase_m);
-    }
     let mut driver =
-        PreviewDriver::new(driver_vehicle, params, mode).map_err(|source| AuditError::Driver {
+        PreviewDriver::for_vehicle(vehicle, mode).map_err(|source| AuditError::Driver {
             vehicle: vehicle.id().to_string(),
             source,
         })?;

@@ -226,6 +226,25 @@ impl PreviewDriver {
         })
     }
 
+    /// The driver every closed-loop run of roadaudit uses (the audit's limit-speed and
+    /// operating-speed runs, `roadaudit simulate`): what it knows of `vehicle`
+    /// ([`DriverVehicle::from_vehicle`]) and the default parameters — the normal driver
+    /// ([`DriverParams::default`]) at a constant target speed, the class's preview
+    /// ([`DriverParams::for_class`]) on an operating-speed profile. Build drivers here so the
+    /// audit and a single simulation drive alike. The preview distance is
+    /// max(v·T_p, L_min) for every class, long vehicles included
+    /// ([`PreviewParams::min_preview_m`] says why it does not grow with the wheelbase).
+    pub fn for_vehicle(
+        vehicle: &crate::vehicle::Vehicle,
+        mode: SpeedMode,
+    ) -> Result<Self, DriverError> {
+        let params = match mode {
+            SpeedMode::OperatingProfile { class, .. } => DriverParams::for_class(class),
+            SpeedMode::Constant { .. } => DriverParams::default(),
+        };
+        Self::new(DriverVehicle::from_vehicle(vehicle), params, mode)
+    }
+
     /// The target speed of the last command, m/s.
     pub fn last_target_speed_mps(&self) -> f64 {
         self.last_target_speed_mps

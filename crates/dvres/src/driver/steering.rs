@@ -82,16 +82,24 @@ impl Default for DriverVehicle {
 pub struct PreviewParams {
     /// Preview time T_p, s. Default 1.0 (normal driver; see [`super::DriverClass`]).
     pub preview_time_s: f64,
-    /// Shortest preview distance, m. Default 6.
+    /// Shortest preview distance L_min, m. Default 6, the same for every class: a driver's
+    /// preview is a time, and below 22 km/h this floor only keeps the gain 2/L² bounded.
+    /// A floor of 1.5 wheelbases for long vehicles (15 m for `heavy_duty`) was measured to
+    /// make the driver cut the corner: 0.40 m at 30 km/h on an R 60 m curve, against ≈ 0.1 m
+    /// with 6 m (`tests/audit_vehicles.rs`).
     pub min_preview_m: f64,
     /// Fraction of the predicted error cancelled over the preview. Default 1.0 (measured on
     /// the five classes on G31: 0.8 let the 3-axle truck swing 0.35 m, 1.0 holds 0.16 m).
     pub gain: f64,
     /// Integral time T_i of the lateral offset, s: the integral acts like the proportional
-    /// term on ∫e dt / T_i. Default 4 s; 0 disables it. It removes the steady offset an
-    /// unknown understeer gradient leaves.
+    /// term on ∫e dt / T_i. Default 8 s; 0 disables it. It removes the steady offset an
+    /// unknown understeer gradient leaves. Measured: with 4 s the bus rang at a 3.6 s period
+    /// on the rough `noisy_survey_profile` curve 2 at 100 km/h (0.35 m); 8 s holds 0.30 m.
     pub integral_time_s: f64,
-    /// Lead of the curvature feed-forward, s (covers the actuator lag). Default 0.15.
+    /// Lead of the curvature feed-forward, s. Default 0: the preview already leads — on a
+    /// clothoid the preview point's weighted curvature 2/L²·∫(L − u)·κ du runs L/3 ahead —
+    /// and that covers the actuator and yaw lags. Measured: 0.15 s made every class cut the
+    /// entry of the R 80 m reverse pair of `mountain.json` at 50 km/h by 0.33 m, 0 by 0.26 m.
     pub feedforward_lead_s: f64,
     /// Time constant with which the driver re-learns its car's steering response (road-wheel
     /// angle per path curvature: wheelbase and understeer) from what it feels, applied
@@ -106,8 +114,8 @@ impl Default for PreviewParams {
             preview_time_s: 1.0,
             min_preview_m: 6.0,
             gain: 1.0,
-            integral_time_s: 4.0,
-            feedforward_lead_s: 0.15,
+            integral_time_s: 8.0,
+            feedforward_lead_s: 0.0,
             understeer_learning_s: 0.5,
         }
     }
