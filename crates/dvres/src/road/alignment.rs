@@ -369,7 +369,12 @@ impl Road {
     #[inline]
     fn newton(&self, x: f64, y: f64, s0: f64) -> (f64, f64, bool) {
         const MAX_ITER: usize = 8;
-        const TOL_M: f64 = 1e-5;
+        // A step below this is applied and accepted without one more frame evaluation:
+        // Newton converges quadratically, so the station left is within κ·step² ≈ 10⁻⁸ m of
+        // the foot point, and the offset d (the normal component, exact to first order in
+        // the along-track error) within the same. A wheel's hint is ≤ 0.25 m from its new
+        // foot point, so most projections take two frames instead of three.
+        const TOL_M: f64 = 1e-3;
         let mut s = s0;
         let mut d = 0.0;
         for _ in 0..MAX_ITER {

@@ -89,7 +89,7 @@
 //! the lag equation stiff.
 
 use super::linear::{clamp_alpha, not_positive};
-use super::series::{atan_mf, cos_mf, sin_mf};
+use super::series::{atan_mf, cos_mf, sin_mf, tan_mf};
 use super::tir_file::TirFile;
 use super::{TireError, TireForces, TireInput};
 use serde::{Deserialize, Serialize};
@@ -786,15 +786,15 @@ impl Pac2002 {
             let k2 = (kx_ky * kappa) * (kx_ky * kappa);
             let (alpha_t_eq, alpha_r_eq) = if k2 > 0.0 {
                 (
-                    (alpha_t.tan().powi(2) + k2).sqrt().atan() * sgn(alpha_t),
-                    (alpha_r.tan().powi(2) + k2).sqrt().atan() * sgn(alpha_r),
+                    atan_mf((tan_mf(alpha_t).powi(2) + k2).sqrt()) * sgn(alpha_t),
+                    atan_mf((tan_mf(alpha_r).powi(2) + k2).sqrt()) * sgn(alpha_r),
                 )
             } else {
                 (alpha_t, alpha_r)
             };
             let et = ((self.qez1 + self.qez2 * dfz + self.qez3 * dfz * dfz)
                 * (1.0
-                    + (self.qez4 + self.qez5 * gamma_z) * FRAC_2_PI * (bt * ct * alpha_t).atan()))
+                    + (self.qez4 + self.qez5 * gamma_z) * FRAC_2_PI * atan_mf(bt * ct * alpha_t)))
             .min(1.0);
             let trail = dt * weight(bt, ct, et, alpha_t_eq) * cos_alpha;
             let mzr = dr * cos_atan(br * alpha_r_eq) * cos_alpha;

@@ -83,6 +83,42 @@ pub(crate) fn asin_mf(x: f64) -> f64 {
     }
 }
 
+/// Largest |x| for which [`tan_mf`] sums its series (first omitted term ≈ 0.0006·x¹⁷,
+/// below 10⁻¹⁸ of the result).
+const SERIES_MAX_TAN: f64 = 0.1;
+
+/// tan x: the Taylor series to x¹⁵ for |x| ≤ [`SERIES_MAX_TAN`], else the library.
+#[inline]
+pub(crate) fn tan_mf(x: f64) -> f64 {
+    if x.abs() <= SERIES_MAX_TAN {
+        let u = x * x;
+        x * (1.0
+            + u * (1.0 / 3.0
+                + u * (2.0 / 15.0
+                    + u * (17.0 / 315.0
+                        + u * (62.0 / 2835.0
+                            + u * (1382.0 / 155_925.0
+                                + u * (21_844.0 / 6_081_075.0
+                                    + u * (929_569.0 / 638_512_875.0))))))))
+    } else {
+        x.tan()
+    }
+}
+
+/// Beyond this |x|, tanh x rounds to ±1 in f64 (1 − tanh 20 ≈ 8.5·10⁻¹⁸ < half an ulp of 1).
+const TANH_SATURATED: f64 = 20.0;
+
+/// tanh x, returning ±1 without a library call where the double result is ±1 anyway
+/// (a rolling wheel's spin over its 0.5 rad/s fade rate is ≈ 100).
+#[inline]
+pub(crate) fn tanh_mf(x: f64) -> f64 {
+    if x.abs() > TANH_SATURATED {
+        1.0_f64.copysign(x)
+    } else {
+        x.tanh()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +136,7 @@ mod tests {
                 (sin_mf(x), x.sin()),
                 (cos_mf(x), x.cos()),
                 (asin_mf(x), x.asin()),
+                (tan_mf(x), x.tan()),
             ] {
                 if lib != 0.0 {
                     worst = worst.max(((ours - lib) / lib).abs());
@@ -108,6 +145,10 @@ mod tests {
         }
         assert!(worst <= TOL_SERIES_REL, "largest relative error {worst:e}");
         assert_eq!(atan_mf(0.0), 0.0);
+        for x in [20.0 + 1e-9, 35.0, 1e300, f64::INFINITY] {
+            assert_eq!(tanh_mf(x), x.tanh());
+            assert_eq!(tanh_mf(-x), (-x).tanh());
+        }
         assert!(atan_mf(f64::NAN).is_nan() && sin_mf(f64::NAN).is_nan());
     }
 }

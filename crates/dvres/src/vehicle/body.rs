@@ -43,7 +43,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use super::Vehicle;
 use crate::road::Surface;
 use crate::sim::integrator::System;
-use crate::tire::series::{asin_mf, atan_mf};
+use crate::tire::series::{asin_mf, atan_mf, tanh_mf};
 use crate::tire::TireInput;
 use crate::units::G_MPS2;
 
@@ -437,7 +437,7 @@ impl System for FullModel<'_> {
                 f_inplane += f_lat + f_lon;
                 f_station.z += f_body.z - jack;
                 fx_sum_r += forces.fx_n * r_loaded
-                    + v.rolling_resistance * fz * r_loaded * (spin / SPIN_EPS_RADPS).tanh();
+                    + v.rolling_resistance * fz * r_loaded * tanh_mf(spin / SPIN_EPS_RADPS);
                 w.tires[t] = TireOutput {
                     fz_n: fz,
                     fx_n: forces.fx_n,
@@ -450,7 +450,7 @@ impl System for FullModel<'_> {
             }
             w.station_force[s] = f_station;
             // Wheel spin.
-            let brake = self.brake_nm[s] * (spin / self.brake_eps_radps[s]).tanh();
+            let brake = self.brake_nm[s] * tanh_mf(spin / self.brake_eps_radps[s]);
             dx[lay.spin(s)] = (self.drive_nm[s] - brake - fx_sum_r) / a.wheel_inertia_kgm2;
         }
 
