@@ -242,6 +242,7 @@ paths:
                     consistency: good
                     advisory_needed: true
                     top_speed_limited: false
+                    attainable_speed_kmh: null
                     runs: 24
         "401":
           $ref: "#/components/responses/Unauthorized"
@@ -773,7 +774,13 @@ components:
                 type: boolean
               top_speed_limited:
                 type: boolean
-                description: No criterion fails up to the top speed searched; the recommendation is that top speed.
+                description: No criterion fails up to the top speed searched (the vehicle's, max_speed_kmh, or attainable_speed_kmh when set); the recommendation is that top speed.
+              attainable_speed_kmh:
+                type: [number, "null"]
+                description: >-
+                  Highest speed (km/h) the vehicle can hold over this curve when below the top speed
+                  searched (power-limited, e.g. a heavy vehicle up a steep grade); the limit search
+                  stops there. null when the vehicle holds the top speed.
               runs:
                 type: integer
     AuditReport:

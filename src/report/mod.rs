@@ -122,7 +122,7 @@ pub fn render_with_plan(
 }
 
 /// The CSV header (column order is contract for scripts; columns may be added at the end).
-pub const CSV_COLUMNS: [&str; 32] = [
+pub const CSV_COLUMNS: [&str; 33] = [
     "curve_no",
     "start_station_m",
     "end_station_m",
@@ -155,6 +155,7 @@ pub const CSV_COLUMNS: [&str; 32] = [
     "lateral_deviation_max_m",
     "sideslip_max_deg",
     "outcome",
+    "attainable_speed_kmh",
 ];
 
 fn num(v: f64) -> String {
@@ -225,6 +226,7 @@ fn csv(report: &AuditReport) -> String {
                 opt(at.map(|m| m.lateral_deviation_max_m)),
                 opt(at.map(|m| m.sideslip_max_deg)),
                 at.map(|m| name_of(&m.outcome)).unwrap_or_default(),
+                opt(r.attainable_speed_kmh),
             ];
             out.push_str(&row.join(","));
             out.push('\n');
@@ -271,6 +273,7 @@ fn result_summary(r: &CurveResult) -> Value {
         "governing_criterion": r.governing_criterion,
         "advisory_needed": r.advisory_needed,
         "top_speed_limited": r.top_speed_limited,
+        "attainable_speed_kmh": r.attainable_speed_kmh,
         "consistency": r.consistency,
         "limits": r.limits,
         "point_mass_speed_kmh": r.point_mass_speed_kmh,

@@ -56,6 +56,7 @@ pub(crate) fn sample_report() -> AuditReport {
         consistency: Consistency::Good,
         advisory_needed: advisory,
         top_speed_limited: false,
+        attainable_speed_kmh: None,
         at_posted_speed: Some(RunMetrics {
             speed_kmh: 80.0,
             f_max_n: 5000.0,
@@ -135,9 +136,41 @@ fn csv_has_one_row_per_curve_vehicle_and_condition_with_quoted_names() {
     ));
     assert!(lines[2].contains(",\"my,van\",wet,85,"), "{}", lines[2]);
     assert!(lines[3].starts_with("2,600,900,right,"));
-    assert!(lines[1].ends_with(",none"));
+    assert!(
+        lines[1].ends_with(",none,"),
+        "no attainable-speed cap: {}",
+        lines[1]
+    );
     // Every row has the header's column count (quoted comma excepted).
     assert_eq!(lines[1].split(',').count(), CSV_COLUMNS.len());
+}
+
+#[test]
+fn csv_ends_each_row_with_the_attainable_speed_when_the_search_was_capped() {
+    let mut report = sample_report();
+    let capped = &mut report.curves[1].results[0];
+    capped.attainable_speed_kmh = Some(13.9);
+    capped.top_speed_limited = true;
+    let text = render_with_plan(&report, &straight_plan(), ReportFormat::Csv).expect("csv");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(CSV_COLUMNS.last(), Some(&"attainable_speed_kmh"));
+    assert!(lines[3].ends_with(",none,13.9"), "{}", lines[3]);
+    assert!(lines[1].ends_with(",none,"), "{}", lines[1]);
+}
+
+#[test]
+fn a_report_written_before_attainable_speed_existed_still_parses_with_none() {
+    let report = sample_report();
+    let mut v: Value = serde_json::to_value(&report).expect("to json");
+    for c in v["curves"].as_array_mut().expect("curves") {
+        for r in c["results"].as_array_mut().expect("results") {
+            r.as_object_mut()
+                .expect("result")
+                .remove("attainable_speed_kmh");
+        }
+    }
+    let back: AuditReport = serde_json::from_value(v).expect("old JSON parses");
+    assert_eq!(back, report);
 }
 
 #[test]

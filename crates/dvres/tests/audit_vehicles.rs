@@ -104,10 +104,10 @@ const SPEED_STEP_KMH: f64 = 5.0;
 
 /// Issue 4 must-show: on a dry sharp curve `heavy_duty` is held back by rollover, legitimately
 /// — its rollover limit lies below its comfort and lane-departure limits. Its recommendation
-/// is the rollover limit rounded down. The criterion named is `rollover`, or `side_friction`
-/// when that sits within the search tolerance below it: this vehicle rolls before any loaded
-/// tire slides, so its side-slip speed (DESIGN §6: the lowest outcome ≥ slight side slip) is
-/// the speed at which it rolls over, and the side-friction margin is a margin on rollover.
+/// is the rollover limit rounded down and the criterion named is `rollover`: this vehicle
+/// rolls before any loaded tire slides, so its side-slip speed (DESIGN §6: the lowest outcome
+/// ≥ slight side slip) is where it rolls or a lifting wheel spins, which is no friction
+/// reference for the side-friction criterion (`dvres::audit::recommend` module docs).
 #[test]
 fn heavy_duty_on_a_dry_sharp_curve_is_held_to_its_rollover_limit_not_to_comfort() {
     let road = sharp_curve();
@@ -125,17 +125,10 @@ fn heavy_duty_on_a_dry_sharp_curve_is_held_to_its_rollover_limit_not_to_comfort(
         (rollover / SPEED_STEP_KMH).floor() * SPEED_STEP_KMH,
         "{r:?}"
     );
-    match r.governing_criterion {
-        Criterion::Rollover => {}
-        Criterion::SideFriction => {
-            let slip = l.side_slip_kmh.expect("a side-slip speed");
-            assert_eq!(
-                run_at(&road, "heavy_duty", slip).metrics.outcome,
-                Outcome::Rollover
-            );
-        }
-        other => panic!("governed by {other:?}: {r:?}"),
-    }
+    assert_eq!(r.governing_criterion, Criterion::Rollover, "{r:?}");
+    // Side slip is still reported, at or above the rollover limit.
+    let slip = l.side_slip_kmh.expect("a side-slip speed");
+    assert!(slip >= rollover, "{l:?}");
 }
 
 /// The 3.0 m wide vehicle has 0.25 m either side in the 3.5 m lane. A preview of 1.5

@@ -35,6 +35,12 @@ pub struct RunCache<'f, E> {
     runs: BTreeMap<i64, RunEvaluation>,
 }
 
+/// `speed_kmh` rounded down to the [`SPEED_GRID_KMH`] grid, km/h (exact in JSON: 22.4, not
+/// 22.400000000000002).
+pub fn grid_floor_kmh(speed_kmh: f64) -> f64 {
+    (speed_kmh * GRID_PER_KMH + 1e-9).floor() / GRID_PER_KMH
+}
+
 fn key(speed_kmh: f64) -> i64 {
     (speed_kmh * GRID_PER_KMH).round() as i64
 }
@@ -286,8 +292,10 @@ pub(crate) mod tests {
             },
             friction_demand_mean: demand,
             at_friction_limit: util >= 0.98,
+            friction_limit_load_share: if util >= 0.98 { 1.0 } else { 0.0 },
             rollover_ltr: ltr,
             f_rms_inward_n: 1500.0 * G_MPS2 * demand.clamp(0.0, mu),
+            curve_speed_min_kmh: speed_kmh,
             rows: 100,
             termination: Termination::EndReached,
         }
@@ -341,6 +349,14 @@ pub(crate) mod tests {
         let s = find_limit(&mut cache, &verdict, 50.0, BOUNDS).expect("runs");
         assert_eq!(s.pass_kmh, None);
         assert_eq!(s.fail_kmh, Some(10.0));
+    }
+
+    #[test]
+    fn grid_floor_rounds_down_to_speeds_that_print_exactly() {
+        assert_eq!(grid_floor_kmh(22.46), 22.4);
+        assert_eq!(format!("{}", grid_floor_kmh(22.46)), "22.4");
+        assert_eq!(grid_floor_kmh(13.9), 13.9);
+        assert_eq!(grid_floor_kmh(48.2999), 48.2);
     }
 
     #[test]

@@ -13,6 +13,11 @@
 //!   share of the weight component in the road plane; for a point mass it is
 //!   (v²/(gR) − e)/(1 + e·v²/(gR)) ≈ v²/(gR) − e.
 //!
+//! - Speed held: the lowest speed over the window (of the whole run when it never reached
+//!   the window). A constant-target run falls below its target when the vehicle cannot hold
+//!   it — power-limited up a grade — and the audit caps its search there
+//!   ([`crate::audit::recommend::attainable_speed_kmh`]).
+//!
 //! Outcome (worst applies): `rollover` on [`Termination::Rollover`] or an axle at
 //! |LTR| ≥ [`WHEEL_LIFT_LTR`] for ≥ [`ROLLOVER_HOLD_S`]; `loss_of_control` on a spin (or a run
 //! that stalled or timed out: the driver lost the vehicle); `lane_departure` when
@@ -25,7 +30,7 @@
 use crate::audit::report::{Outcome, RunMetrics};
 use crate::road::{Curve, Direction, Surface};
 use crate::sim::{Telemetry, Termination};
-use crate::units::{G_MPS2, TELEMETRY_PERIOD_S};
+use crate::units::{mps_to_kmh, G_MPS2, TELEMETRY_PERIOD_S};
 
 /// |LTR| that means a wheel has lifted (seed 000: wheel lift = ±1), with float slack.
 pub const WHEEL_LIFT_LTR: f64 = 0.999;
@@ -61,6 +66,14 @@ pub struct RunEvaluation {
     /// True when a tire or an axle reached its friction limit (the `slight_side_slip` test
     /// of the module docs), whatever the worse outcome that followed.
     pub at_friction_limit: bool,
+    /// How loaded the tires at their friction limit were: the largest share s of its axle's
+    /// mean tire load such that a tire stayed at utilisation ≥ [`SLIP_UTILISATION`] with
+    /// load share ≥ s for [`SLIP_HOLD_S`]; 1 (and more, for a tire above the mean) when an
+    /// axle saturated ([`AXLE_SATURATION`]); 0 when nothing reached its limit. A wheel of an
+    /// axle at |LTR| = L on a two-tire axle has share 1 − L: `at_friction_limit` counts
+    /// shares ≥ [`SLIP_MIN_LOAD_SHARE`], the side-friction reference only those of tires the
+    /// rollover criterion has not claimed (`dvres::audit::recommend` module docs).
+    pub friction_limit_load_share: f64,
     /// Largest |LTR| of the whole vehicle or of any axle after a centred moving average over
     /// [`ROLLOVER_LTR_WINDOW_S`]: what the rollover criterion compares with `ltr_limit`.
     pub rollover_ltr: f64,
@@ -70,6 +83,10 @@ pub struct RunEvaluation {
     /// vehicle *up* the bank and that F_RMS grows as the speed falls. The side-friction
     /// criterion is about the outward slide, so it uses this one.
     pub f_rms_inward_n: f64,
+    /// Lowest speed over the curve window, km/h (over the whole run when no row lies in the
+    /// window; 0 for an empty telemetry): the speed the run actually held, against its target
+    /// speed `metrics.speed_kmh`.
+    pub curve_speed_min_kmh: f64,
     /// Rows in the window.
     pub rows: usize,
     /// How the run ended.
@@ -88,6 +105,19 @@ fn longest_run(flags: impl Iterator<Item = bool>) -> usize {
         }
     }
     best
+}
+
+/// Largest over windows of `len` consecutive values of the window's smallest value: the
+/// highest level `values` stays at or above for `len` rows (0 when shorter than `len`).
+fn held_min_max(values: &[f64], len: usize) -> f64 {
+    let len = len.max(1);
+    if values.len() < len {
+        return 0.0;
+    }
+    values
+        .windows(len)
+        .map(|w| w.iter().copied().fold(f64::INFINITY, f64::min))
+        .fold(0.0, f64::max)
 }
 
 /// Largest |centred moving average| of `signal` over `rows`, `half` rows either side.
@@ -174,6 +204,7 @@ pub fn evaluate_run(
     let (mut f_wheel_max_n, mut f_wheel_max_wheel) = (0.0, String::new());
     let mut util_max: f64 = 0.0;
     let mut tire_slip = false;
+    let mut limit_load_share: f64 = 0.0;
     for t in &tel.tires {
         for &i in &rows {
             let fy = t.fy_n[i].abs();
@@ -184,16 +215,22 @@ pub fn evaluate_run(
             util_max = util_max.max(t.util[i]);
         }
         let on_axle: Vec<&_> = tel.tires.iter().filter(|o| o.axle == t.axle).collect();
-        let loaded = |i: usize| {
-            let mean =
-                on_axle.iter().map(|o| o.fz_n[i].max(0.0)).sum::<f64>() / on_axle.len() as f64;
-            t.fz_n[i] >= SLIP_MIN_LOAD_SHARE * mean
-        };
-        if longest_run(
-            rows.iter()
-                .map(|&i| t.util[i] >= SLIP_UTILISATION && loaded(i)),
-        ) >= hold_rows(SLIP_HOLD_S)
-        {
+        // Load share of the tire while at its friction limit (0 when below the limit).
+        let share_at_limit: Vec<f64> = rows
+            .iter()
+            .map(|&i| {
+                let mean =
+                    on_axle.iter().map(|o| o.fz_n[i].max(0.0)).sum::<f64>() / on_axle.len() as f64;
+                if t.util[i] >= SLIP_UTILISATION && mean > 0.0 {
+                    t.fz_n[i].max(0.0) / mean
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let share = held_min_max(&share_at_limit, hold_rows(SLIP_HOLD_S));
+        limit_load_share = limit_load_share.max(share);
+        if share >= SLIP_MIN_LOAD_SHARE {
             tire_slip = true;
         }
     }
@@ -213,6 +250,7 @@ pub fn evaluate_run(
         });
         if longest_run(saturated) >= hold_rows(SLIP_HOLD_S) {
             axle_slip = true;
+            limit_load_share = limit_load_share.max(1.0);
         }
     }
 
@@ -273,6 +311,21 @@ pub fn evaluate_run(
         demands.iter().sum::<f64>() / demands.len() as f64
     };
 
+    let held_rows: Vec<usize> = if rows.is_empty() {
+        (0..tel.len()).collect()
+    } else {
+        rows.clone()
+    };
+    let held_mps = held_rows
+        .iter()
+        .map(|&i| tel.speed_mps[i])
+        .fold(f64::INFINITY, f64::min);
+    let curve_speed_min_kmh = if held_mps.is_finite() {
+        mps_to_kmh(held_mps)
+    } else {
+        0.0
+    };
+
     let mut outcome = Outcome::None;
     if tire_slip || axle_slip {
         outcome = Outcome::SlightSideSlip;
@@ -309,8 +362,10 @@ pub fn evaluate_run(
         },
         friction_demand_mean,
         at_friction_limit: tire_slip || axle_slip,
+        friction_limit_load_share: limit_load_share,
         rollover_ltr,
         f_rms_inward_n,
+        curve_speed_min_kmh,
         rows: rows.len(),
         termination: tel.termination,
     }

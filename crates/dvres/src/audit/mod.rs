@@ -5,7 +5,7 @@
 //! vehicle through the curve closed-loop ([`crate::driver::PreviewDriver`] on
 //! [`crate::sim::run`]): a run starts on the approach, max(100 m, 3 s × v) before the curve,
 //! at its target speed, and ends 50 m after it; metrics are taken over the curve window only
-//! ([`metrics`]). Limit speeds come from constant-speed runs ([`limits`], [`recommend`]), the
+//! ([`metrics`]). Limit speeds come from constant-speed runs ([`limits`], [`recommend`](mod@recommend)), the
 //! design consistency from one run of a normal driver on its operating-speed profile.
 //!
 //! Cells are independent and run on rayon (feature `parallel`; serial without it); results

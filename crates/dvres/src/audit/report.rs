@@ -77,12 +77,25 @@ pub struct CurveResult {
     /// True when the recommended speed is below the posted (or, failing that, design) speed
     /// and the curve, not the vehicle's top speed, sets it.
     pub advisory_needed: bool,
-    /// True when no criterion fails up to the top speed searched (the vehicle's top speed or
-    /// `assumptions.max_speed_kmh`): the recommended speed is that top speed, and
+    /// True when no criterion fails up to the top speed searched (the vehicle's top speed,
+    /// `assumptions.max_speed_kmh`, or `attainable_speed_kmh` when set): the recommended speed
+    /// is that top speed, and
     /// `governing_criterion` names the criterion closest to its limit there.
     #[serde(default)]
     pub top_speed_limited: bool,
-    /// Metrics of the constant-speed run at the posted speed (or design speed), if any.
+    /// The highest speed the vehicle can hold over this curve, km/h, when that is below the
+    /// top speed searched (power-limited, e.g. a heavy vehicle up a steep grade): the lowest
+    /// speed over the curve window of the constant-speed run at the top, rounded down to
+    /// 0.1 km/h, until a run holds ≥ 97 % of its target (`dvres::audit::recommend::attainable_speed_kmh`).
+    /// The limit search stops there, so no limit or recommendation exceeds it, and
+    /// `top_speed_limited` with this set means nothing fails up to the speed the vehicle can
+    /// reach. `None` (default, also for reports written before the field existed) when the
+    /// vehicle holds the top speed searched.
+    #[serde(default)]
+    pub attainable_speed_kmh: Option<f64>,
+    /// Metrics of the constant-speed run at the posted speed (or design speed), if any; at the
+    /// top speed searched (the vehicle's, or `attainable_speed_kmh`) when that is lower
+    /// (`speed_kmh` says which).
     pub at_posted_speed: Option<RunMetrics>,
     /// Closed-loop runs this result needed.
     pub runs: u32,
@@ -99,7 +112,11 @@ pub struct Limits {
     pub lane_departure_kmh: Option<f64>,
     /// Highest speed whose friction demand stays within the AASHTO side-friction factor.
     pub comfort_kmh: Option<f64>,
-    /// Highest speed with F_RMS ≤ (1 − δ)·F_RMS at `side_slip_kmh` (seed 002 eq. 12).
+    /// Highest speed with F_RMS ≤ (1 − δ)·F_RMS at the side-friction reference speed (seed
+    /// 002 eq. 12): `side_slip_kmh` when that run has a loaded tire or axle at its friction
+    /// limit or a spin, else the lowest such speed above it — a rollover alone is no friction
+    /// reference (`dvres::audit::recommend` module docs). `None` when nothing fails, also
+    /// when no run up to the top speed searched has a friction event.
     pub side_friction_kmh: Option<f64>,
 }
 

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use super::limits::{RunCache, SearchBounds};
 use super::metrics::{evaluate_run, RunEvaluation};
-use super::recommend::{consistency, recommend, LimitInputs};
+use super::recommend::{attainable_speed_kmh, consistency, recommend, LimitInputs};
 use super::report::{
     Assumptions, AuditReport, Consistency, CurveReport, CurveResult, Outcome, RoadInfo, RunMetrics,
 };
@@ -16,7 +16,8 @@ use crate::sim::{self, RunSpec, SimError, Telemetry};
 use crate::units::{kmh_to_mps, mps_to_kmh, TELEMETRY_PERIOD_S};
 use crate::vehicle::Vehicle;
 
-/// Upper bound of runs per cell for the progress estimate: 5 criteria × 12 + posted + profile.
+/// Upper bound of runs per cell for the progress estimate: 5 criteria × 12 + posted + profile
+/// (the attainable-speed runs are few and only on grades; the bound is an estimate).
 const RUNS_PER_CELL_BOUND: u64 = 62;
 /// Operating-speed desired speed when the road gives neither posted nor design speed, km/h.
 const DEFAULT_DESIRED_SPEED_KMH: f64 = 100.0;
@@ -98,8 +99,10 @@ fn diverged_evaluation(speed_kmh: f64, axles: usize) -> RunEvaluation {
         },
         friction_demand_mean: f64::INFINITY,
         at_friction_limit: true,
+        friction_limit_load_share: 1.0,
         rollover_ltr: 1.0,
         f_rms_inward_n: f64::INFINITY,
+        curve_speed_min_kmh: speed_kmh,
         rows: 0,
         termination: sim::Termination::Spin,
     }
@@ -189,12 +192,31 @@ pub fn audit_cell(
             tolerance_kmh: options.tolerance_kmh,
         },
     };
-    let rec = recommend(&mut cache, &inputs, options.speed_step_kmh)?;
-
+    let mut rec = recommend(&mut cache, &inputs, options.speed_step_kmh)?;
     let reference = reference_speed_kmh(curve);
+    if let Some(v) = reference.filter(|v| *v > 0.0) {
+        // The posted-speed run (reported below) is evidence for the cap too.
+        cache.get(v.min(inputs.bounds.max_kmh))?;
+    }
+    // A run that could not hold its target is not a run at that speed: the search ends at
+    // the speed the vehicle can hold over this curve (power-limited up a grade; recommend.rs
+    // module docs), and runs again below it on the shared cache.
+    let attainable = attainable_speed_kmh(&mut cache, inputs.bounds)?;
+    if let Some(cap) = attainable {
+        let capped = LimitInputs {
+            bounds: SearchBounds {
+                max_kmh: cap,
+                ..inputs.bounds
+            },
+            ..inputs
+        };
+        rec = recommend(&mut cache, &capped, options.speed_step_kmh)?;
+    }
+    let search_max_kmh = attainable.unwrap_or(inputs.bounds.max_kmh);
+
     let at_posted_speed = match reference {
         Some(v) if v > 0.0 => {
-            let ev = cache.get(v.min(top_kmh))?;
+            let ev = cache.get(v.min(search_max_kmh))?;
             if ev.metrics.f_rms_n.is_finite() {
                 Some(ev.metrics.clone())
             } else {
@@ -256,6 +278,7 @@ pub fn audit_cell(
         consistency: consistency_rating,
         advisory_needed,
         top_speed_limited: rec.top_speed_limited,
+        attainable_speed_kmh: attainable,
         at_posted_speed,
         runs: runs_constant + 1,
     })
