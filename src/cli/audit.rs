@@ -110,6 +110,21 @@ pub fn parse_conditions(names: &[String]) -> Result<Vec<Condition>, CliError> {
         .collect()
 }
 
+/// The flag column: `ADVISORY` where the recommended speed is below the posted (or design)
+/// speed; for a result limited by speed rather than by the curve, which speed: the vehicle's
+/// top speed, or the speed it can hold on this curve (a power limit up a grade).
+fn flag(r: &dvres::audit::CurveResult) -> String {
+    if r.advisory_needed {
+        "ADVISORY".to_string()
+    } else if let (true, Some(v)) = (r.top_speed_limited, r.attainable_speed_kmh) {
+        format!("(holds at most {v:.0} km/h here)")
+    } else if r.top_speed_limited {
+        "(vehicle top speed)".to_string()
+    } else {
+        String::new()
+    }
+}
+
 /// The stderr summary: per curve and vehicle × condition the recommended speed, governing
 /// criterion, posted / design speed and an ADVISORY flag.
 pub fn summary_table(report: &AuditReport) -> String {
@@ -138,13 +153,7 @@ pub fn summary_table(report: &AuditReport) -> String {
                 governed,
                 fmt_opt(c.curve.posted_speed_kmh),
                 fmt_opt(c.curve.design_speed_kmh),
-                if r.advisory_needed {
-                    "ADVISORY"
-                } else if r.top_speed_limited {
-                    "(vehicle top speed)"
-                } else {
-                    ""
-                }
+                flag(r)
             );
         }
     }
