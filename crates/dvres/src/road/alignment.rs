@@ -84,6 +84,8 @@ struct Frame {
     tx: f64,
     ty: f64,
     kappa: f64,
+    /// dκ/ds, 1/m².
+    dkappa: f64,
 }
 
 fn grid_channel(
@@ -333,6 +335,7 @@ impl Road {
                 tx: self.cos_h[i],
                 ty: self.sin_h[i],
                 kappa: 0.0,
+                dkappa: 0.0,
             };
         }
         let (i, t) = self.locate(s_m);
@@ -362,6 +365,7 @@ impl Road {
             tx: tx * inv,
             ty: ty * inv,
             kappa,
+            dkappa: (k1 - k0) * self.inv_ds_m,
         }
     }
 
@@ -369,12 +373,19 @@ impl Road {
     #[inline]
     fn newton(&self, x: f64, y: f64, s0: f64) -> (f64, f64, bool) {
         const MAX_ITER: usize = 8;
-        // A step below this is applied and accepted without one more frame evaluation:
-        // Newton converges quadratically, so the station left is within κ·step² ≈ 10⁻⁸ m of
-        // the foot point, and the offset d (the normal component, exact to first order in
-        // the along-track error) within the same. A wheel's hint is ≤ 0.25 m from its new
-        // foot point, so most projections take two frames instead of three.
-        const TOL_M: f64 = 1e-3;
+        // Accept when the step is below TOL_M, or when the station left after it is
+        // estimated within RESIDUAL_TOL_M of the foot point. Newton's error after a step Δ is ≈ (κ²·|Δ| + |κ'|·|d|)·Δ²/2 (the curvature and its
+        // change along the line, which the step's derivative 1 − κ·d leaves out; checked on
+        // circles: R 28 m, Δ 0.14 m leaves 1.2·10⁻⁶ m). A wheel's hint is ≤ 0.14 m from its
+        // new foot point (an integrator stage at 100 km/h), so one frame evaluation
+        // usually suffices on tangents and gentle arcs; the offset is then carried from the
+        // frame to the foot point to second order in the step.
+        const TOL_M: f64 = 1e-5;
+        // Longest step whose residual the estimate may vouch for, m.
+        const MAX_LOCAL_STEP_M: f64 = 0.5;
+        // Estimated residual at which a step is accepted, m (0.1 µm: tangents and arcs of
+        // R ≳ 100 m at a stage's travel; sharp arcs and spirals take a second frame).
+        const RESIDUAL_TOL_M: f64 = 1e-7;
         let mut s = s0;
         let mut d = 0.0;
         for _ in 0..MAX_ITER {
@@ -388,9 +399,21 @@ impl Road {
                 return (s, d, false);
             }
             let step = along / denom;
+            let inside = |s: f64| s >= self.start_m && s <= self.end_m;
+            // The estimate holds for a short step over one piece of the line (not from the
+            // straight extension beyond an end onto the curve, where κ jumps).
+            let local = step.abs() <= MAX_LOCAL_STEP_M && inside(s) == inside(s + step);
             s += step;
+            let residual =
+                0.5 * step * step * (f.kappa * f.kappa * step.abs() + (f.dkappa * d).abs());
             if step.abs() < TOL_M {
                 return (s, d, true);
+            }
+            if local && residual < RESIDUAL_TOL_M {
+                // The offset from the frame at the start of the step, carried to the foot
+                // point: a point at `along` from the frame on a line of curvature κ lies
+                // κ·along²/(2(1 − κd)) closer to it (the circle through the frame).
+                return (s, d - 0.5 * f.kappa * along * along / denom, true);
             }
         }
         (s, d, false)
