@@ -4,7 +4,7 @@
 //! For every cell of the plan (curve × vehicle × surface condition) the audit drives the
 //! vehicle through the curve closed-loop ([`crate::driver::PreviewDriver`] on
 //! [`crate::sim::run`]): a run starts on the approach, max(100 m, 3 s × v) before the curve,
-//! at its target speed, and ends 50 m after it; metrics are taken over the curve window only
+//! at its target speed, and ends 30 m after it; metrics are taken over the curve window only
 //! ([`metrics`]). Limit speeds come from constant-speed runs ([`limits`], [`recommend`](mod@recommend)), the
 //! design consistency from one run of a normal driver on its operating-speed profile.
 //!
@@ -55,11 +55,15 @@ pub struct AuditOptions {
     pub model: ModelKind,
     /// Driver class of the operating-speed run (consistency). Default normal.
     pub driver_class: DriverClass,
-    /// Shortest approach before the curve, m. Default 100.
+    /// Shortest approach before the curve, m. Default 100 (measured: with 50 m the start
+    /// transient of the bus at 100 km/h on `road-samples/noisy_survey.csv` curve 2 still
+    /// swings 0.35 m in the curve, with 100 m 0.30 m).
     pub approach_min_m: f64,
     /// Approach length in seconds of driving at the run's speed, s. Default 3.
     pub approach_time_s: f64,
-    /// Length driven after the curve, m. Default 50.
+    /// Length driven after the curve, m. Default 30 (the rear axle of an 18.6 m vehicle leaves
+    /// the curve when its CG is 7.5 m past it; the metrics' window ends with the curve, and a
+    /// run is causal, so a longer exit changes no metric).
     pub exit_m: f64,
     /// How far ahead the operating-speed driver sees curves, m. Default 200.
     pub sight_distance_m: f64,
@@ -78,7 +82,7 @@ impl Default for AuditOptions {
             driver_class: DriverClass::Normal,
             approach_min_m: 100.0,
             approach_time_s: 3.0,
-            exit_m: 50.0,
+            exit_m: 30.0,
             sight_distance_m: 200.0,
         }
     }
