@@ -25,12 +25,15 @@
 //! `forces` is called for every tire at every integrator stage: it allocates nothing and
 //! looks nothing up (all coefficients are plain `f64` fields parsed once). `forces_xy`
 //! returns the same Fx, Fy without the aligning moment, for callers that do not use Mz
-//! (the Magic Formula then skips about a third of its work).
+//! (the Magic Formula then skips about a third of its work). The full vehicle model calls
+//! `forces_batch` once per evaluation for all its tires: the Magic Formula then runs four
+//! tires per call of [`magic_formula_x4`] (SIMD lanes, equal to the scalar form to roundoff).
 
 pub mod brush;
 pub mod burckhardt;
 pub mod linear;
 pub mod magic_formula;
+pub mod magic_formula_x4;
 pub(crate) mod series;
 pub mod tir_file;
 
@@ -106,7 +109,7 @@ pub enum TireError {
 }
 
 /// The state of one tire at one instant, as the vehicle model computes it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TireInput {
     /// Vertical load on the tire, N, positive in compression. Zero or negative: the wheel is
     /// off the ground and every model returns zero forces.
@@ -263,6 +266,43 @@ impl TireModel {
             TireModel::Linear(t) => t.forces(input),
             TireModel::Brush(t) => t.forces(input),
             TireModel::Burckhardt(t) => t.forces(input),
+        }
+    }
+
+    /// Forces of many tires at once: `out[k]` is [`TireModel::forces`] of `inputs[k]`
+    /// (`moment` true) or [`TireModel::forces_xy`] (false). The Magic Formula evaluates four
+    /// tires per call of [`Pac2002::forces_x4`] (SIMD lanes; equal to the scalar form to
+    /// roundoff); the other models loop. Panics if the slices differ in length.
+    #[inline]
+    pub fn forces_batch(&self, inputs: &[TireInput], out: &mut [TireForces], moment: bool) {
+        assert_eq!(inputs.len(), out.len(), "one output per tire input");
+        match self {
+            TireModel::MagicFormula(t) => {
+                use magic_formula_x4::LANES;
+                let mut chunks = inputs.chunks_exact(LANES);
+                let mut outs = out.chunks_exact_mut(LANES);
+                for (i, o) in (&mut chunks).zip(&mut outs) {
+                    let lanes: &[TireInput; LANES] = i.try_into().expect("exact chunk");
+                    o.copy_from_slice(&t.forces_x4(lanes, moment));
+                }
+                let rest = chunks.remainder();
+                if !rest.is_empty() {
+                    // Unused lanes carry no load (zero forces, masked).
+                    let mut lanes = [TireInput::default(); LANES];
+                    lanes[..rest.len()].copy_from_slice(rest);
+                    let f = t.forces_x4(&lanes, moment);
+                    outs.into_remainder().copy_from_slice(&f[..rest.len()]);
+                }
+            }
+            other => {
+                for (i, o) in inputs.iter().zip(out.iter_mut()) {
+                    *o = if moment {
+                        other.forces(i)
+                    } else {
+                        other.forces_xy(i)
+                    };
+                }
+            }
         }
     }
 

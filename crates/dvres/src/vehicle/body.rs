@@ -32,6 +32,12 @@
 //! act between unsprung mass and body at the wheel station. Drag ½ρCdA·v² at the CG
 //! (seed 002 table 1), rolling resistance as a moment `f_r·Fz·r` at each wheel.
 //!
+//! **Evaluation order.** One derivative evaluation runs in three passes over the tires:
+//! contact geometry and slip lags (building each tire's [`TireInput`]), then every tire's
+//! forces in one [`crate::tire::TireModel::forces_batch`] call (the Magic Formula evaluates
+//! four tires per SIMD call), then the forces into the body, the unsprung masses and the
+//! wheel spins. The split changes no equation, only the order of the arithmetic.
+//!
 //! **Unsprung masses.** They move with the body in its plane and slide along its z axis. The
 //! body's in-plane translation therefore carries the total mass; the in-plane inertia and
 //! weight of each unsprung mass act on the body at that wheel centre, so the roll moment of a
@@ -44,7 +50,7 @@ use super::Vehicle;
 use crate::road::Surface;
 use crate::sim::integrator::System;
 use crate::tire::series::{asin_mf, atan_mf, tanh_mf};
-use crate::tire::TireInput;
+use crate::tire::{TireForces, TireInput};
 use crate::units::G_MPS2;
 
 /// Spin rate below which brake and rolling-resistance moments fade (tanh), rad/s.
@@ -139,6 +145,27 @@ pub struct FullWork {
     pub accel_road: (f64, f64),
     station_force: Vec<Vector3<f64>>,
     spring_force: Vec<f64>,
+    /// Per tire: the tire model's input, its forces, and the contact geometry between them.
+    inputs: Vec<TireInput>,
+    forces: Vec<TireForces>,
+    contacts: Vec<Contact>,
+}
+
+/// One tire's contact geometry, kept between the tire-model input and the force
+/// distribution of one evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+struct Contact {
+    /// Road normal under the tire, world axes.
+    normal_world: Vector3<f64>,
+    /// Wheel heading and lateral axis in the road plane, world axes.
+    ex_world: Vector3<f64>,
+    ey_world: Vector3<f64>,
+    /// Contact point relative to the CG, body axes, m.
+    p_contact_body: Vector3<f64>,
+    /// Loaded radius, m.
+    r_loaded_m: f64,
+    /// Station of the contact point, m.
+    station_m: f64,
 }
 
 impl FullWork {
@@ -156,6 +183,9 @@ impl FullWork {
             accel_road: (0.0, 0.0),
             station_force: vec![Vector3::zeros(); v.stations.len()],
             spring_force: vec![0.0; v.stations.len()],
+            inputs: vec![TireInput::default(); v.tires.len()],
+            forces: vec![TireForces::ZERO; v.tires.len()],
+            contacts: vec![Contact::default(); v.tires.len()],
         }
     }
 }
@@ -346,17 +376,12 @@ impl System for FullModel<'_> {
             w.spring_force[s] = st.preload_n + a.spring_npm * z + a.damper_nspm * zd + arb;
         }
 
-        let mut f_inplane = Vector3::zeros(); // in-plane tire forces, body axes
+        // Pass 1, per tire: contact geometry, slip-lag derivatives and the tire model's input.
         let mut n_sum = Vector3::zeros();
-        let mut jack_sum = 0.0;
-        let mut moment = Vector3::zeros();
         for (s, st) in v.stations.iter().enumerate() {
-            let a = &v.axles[st.axle];
             let z = x[lay.bump(s)];
             let zd = x[lay.bump_rate(s)];
             let spin = x[lay.spin(s)];
-            let mut f_station = Vector3::zeros();
-            let mut fx_sum_r = 0.0; // Σ Fx·r_loaded + rolling resistance moment
             for t in st.first_tire..st.first_tire + st.tire_count {
                 let ts = &v.tires[t];
                 let p_body = Vector3::new(st.x_body_m, ts.y_body_m, st.z_body_m + z);
@@ -405,7 +430,7 @@ impl System for FullModel<'_> {
                 let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
                 dx[lay.kappa(t)] = ((spin * r_eff - vx) - vx.abs() * kappa_lag) / sigma_x;
 
-                let input = TireInput {
+                w.inputs[t] = TireInput {
                     fz_n: fz,
                     slip_angle_rad: alpha_lag,
                     slip_ratio: kappa_lag,
@@ -413,12 +438,37 @@ impl System for FullModel<'_> {
                     road_friction: sp.friction,
                     speed_mps: vx.abs(),
                 };
-                let forces = if self.aligning_moment {
-                    v.tire.forces(&input)
-                } else {
-                    v.tire.forces_xy(&input)
+                w.contacts[t] = Contact {
+                    normal_world: n,
+                    ex_world: ex,
+                    ey_world: ey,
+                    p_contact_body: p_contact,
+                    r_loaded_m: r_loaded,
+                    station_m: sp.station_m,
                 };
-                let f_world = ex * forces.fx_n + ey * forces.fy_n + n * fz;
+            }
+        }
+
+        // Pass 2: every tire's forces in one batch (the Magic Formula's SIMD lanes).
+        v.tire
+            .forces_batch(&w.inputs, &mut w.forces, self.aligning_moment);
+
+        // Pass 3, per tire: the forces into the body and the wheels.
+        let mut f_inplane = Vector3::zeros(); // in-plane tire forces, body axes
+        let mut jack_sum = 0.0;
+        let mut moment = Vector3::zeros();
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let spin = x[lay.spin(s)];
+            let mut f_station = Vector3::zeros();
+            let mut fx_sum_r = 0.0; // Σ Fx·r_loaded + rolling resistance moment
+            for t in st.first_tire..st.first_tire + st.tire_count {
+                let ts = &v.tires[t];
+                let c = &w.contacts[t];
+                let input = &w.inputs[t];
+                let forces = w.forces[t];
+                let (n, fz, r_loaded) = (c.normal_world, input.fz_n, c.r_loaded_m);
+                let f_world = c.ex_world * forces.fx_n + c.ey_world * forces.fy_n + n * fz;
                 let f_body = rt * f_world;
                 // Lateral part through the linkage: along the line from the contact patch to
                 // the roll centre, i.e. Fy at the roll centre plus the jacking force
@@ -432,7 +482,7 @@ impl System for FullModel<'_> {
                 // Longitudinal part at the contact patch (no anti-dive / anti-squat geometry:
                 // the whole pitch load transfer goes through the springs).
                 let f_lon = Vector3::new(f_body.x, 0.0, 0.0);
-                moment += p_contact.cross(&f_lon);
+                moment += c.p_contact_body.cross(&f_lon);
                 moment += rt * (n * forces.mz_nm);
                 f_inplane += f_lat + f_lon;
                 f_station.z += f_body.z - jack;
@@ -442,10 +492,10 @@ impl System for FullModel<'_> {
                     fz_n: fz,
                     fx_n: forces.fx_n,
                     fy_n: forces.fy_n,
-                    alpha_rad: alpha_lag,
-                    kappa: kappa_lag,
-                    friction: sp.friction,
-                    station_m: sp.station_m,
+                    alpha_rad: input.slip_angle_rad,
+                    kappa: input.slip_ratio,
+                    friction: input.road_friction,
+                    station_m: c.station_m,
                 };
             }
             w.station_force[s] = f_station;
