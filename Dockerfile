@@ -6,7 +6,8 @@
 #
 # Stage 1 builds the same binary CI builds (`cargo build --release --locked`, the whole
 # workspace: the dvres engine and the service); stage 2 is a small Debian runtime with
-# only that binary, curl for the health check, and CA certificates.
+# only that binary, curl for the health check, and CA certificates. The build reads
+# .cargo/config.toml: the binary needs an x86-64-v3 CPU (AVX2, FMA) to run.
 
 FROM rust:1.95-slim AS builder
 WORKDIR /src

@@ -103,10 +103,11 @@ impl Pac2002 {
             .blend(gamma_raw.max(splat(-0.5)).min(splat(0.5)), zero);
 
         let fz = fz_s.min(splat(self.fzmax_n));
-        let dfz = (fz - splat(fz0)) / splat(fz0);
+        let inv_fz0 = splat(1.0 / fz0);
+        let dfz = (fz - splat(fz0)) * inv_fz0;
         let scale_out = fz_s / fz;
-        let lmux = splat(self.lmux) * mu_road / splat(self.mu_ref_x);
-        let lmuy = splat(self.lmuy) * mu_road / splat(self.mu_ref_y);
+        let lmux = splat(self.lmux / self.mu_ref_x) * mu_road;
+        let lmuy = splat(self.lmuy / self.mu_ref_y) * mu_road;
         let r0 = self.unloaded_radius_m;
         let s = splat;
 
@@ -242,7 +243,7 @@ impl Pac2002 {
             let mzr = dr * cos_atan(br * alpha_r_eq) * cos_alpha;
             let arm = s(r0)
                 * (s(self.ssz1)
-                    + s(self.ssz2) * (fy / s(fz0))
+                    + s(self.ssz2) * (fy * inv_fz0)
                     + (s(self.ssz3) + s(self.ssz4) * dfz) * gamma_z)
                 * s(self.ls);
             -trail * (fy - svyk) + mzr + arm * fx

@@ -21,8 +21,8 @@
 //! position with its own station hint: road height (alignment, cross slope, profile), normal
 //! and friction μ. The tire's vertical force is `k·penetration + c·rate` clamped ≥ 0 (lift-off
 //! is real, LTR = ±1). The tire model gives Fx, Fy, Mz in the wheel's road-plane frame
-//! (x along the wheel heading projected on the road plane, z the road normal); they are
-//! turned to the world and then to body axes. The body-normal part loads the unsprung mass.
+//! (x along the wheel heading projected on the road plane, z the road normal), whose axes
+//! are formed in body axes from the road normal turned into the body frame. The body-normal part loads the unsprung mass.
 //! The lateral part enters the body through the linkage, along the line from the patch to
 //! the axle's roll centre: Fy at the roll centre plus a jacking force `V = −Fy·h_rc/y` on the
 //! body (and −V on the wheel) — the geometric load transfer `Fy·h_rc/T` and the roll moment
@@ -155,11 +155,11 @@ pub struct FullWork {
 /// distribution of one evaluation.
 #[derive(Debug, Clone, Copy, Default)]
 struct Contact {
-    /// Road normal under the tire, world axes.
-    normal_world: Vector3<f64>,
-    /// Wheel heading and lateral axis in the road plane, world axes.
-    ex_world: Vector3<f64>,
-    ey_world: Vector3<f64>,
+    /// Road normal under the tire, body axes.
+    normal_body: Vector3<f64>,
+    /// Wheel heading and lateral axis in the road plane, body axes.
+    ex_body: Vector3<f64>,
+    ey_body: Vector3<f64>,
     /// Contact point relative to the CG, body axes, m.
     p_contact_body: Vector3<f64>,
     /// Loaded radius, m.
@@ -391,29 +391,28 @@ impl System for FullModel<'_> {
                     .surface_at(c_world.x, c_world.y, w.tires[t].station_m);
                 let n = sp.normal_world;
                 n_sum += n;
+                // Everything below is in body axes (one rotation of the normal per tire).
+                let n_b = rt * n;
                 let d = (c_world.z - sp.height_m) * n.z; // wheel-centre distance from the road plane
                 let pen = v.r0_m - d;
                 // Contact point and its velocity (the patch moves with the unsprung mass).
-                let contact_world = c_world - n * d;
-                let p_contact = rt * (contact_world - pos);
+                let p_contact = p_body - n_b * d;
                 let v_contact_body = vel + om.cross(&p_contact) + Vector3::new(0.0, 0.0, zd);
                 let v_centre_body = vel + om.cross(&p_body) + Vector3::new(0.0, 0.0, zd);
-                let v_centre_world = rm * v_centre_body;
-                let pen_rate = -v_centre_world.dot(&n);
+                let pen_rate = -v_centre_body.dot(&n_b);
                 let fz = if pen > 0.0 {
                     (v.kt_npm * pen + v.ct_nspm * pen_rate).max(0.0)
                 } else {
                     0.0
                 };
                 let (cd, sd) = self.steer_cs[t];
-                let hx = rm * Vector3::new(cd, sd, 0.0);
-                let ex = (hx - n * hx.dot(&n)).normalize();
-                let ey = n.cross(&ex);
-                let v_contact_world = rm * v_contact_body;
-                let vx = v_contact_world.dot(&ex);
-                let vy = v_contact_world.dot(&ey);
-                let spin_axis = rm * Vector3::new(-sd, cd, 0.0);
-                let camber = asin_mf(spin_axis.dot(&n).clamp(-1.0, 1.0));
+                let hx = Vector3::new(cd, sd, 0.0);
+                let ex = (hx - n_b * hx.dot(&n_b)).normalize();
+                let ey = n_b.cross(&ex);
+                let vx = v_contact_body.dot(&ex);
+                let vy = v_contact_body.dot(&ey);
+                let spin_axis = Vector3::new(-sd, cd, 0.0);
+                let camber = asin_mf(spin_axis.dot(&n_b).clamp(-1.0, 1.0));
 
                 // Lateral lag as a contact deflection, state q = tan α' (Pacejka 2012 §7.2):
                 // σα·dq/dt = −v_y − |v_x|·q. At speed this is |v_x|/σα·(tan α − q), i.e. the
@@ -439,9 +438,9 @@ impl System for FullModel<'_> {
                     speed_mps: vx.abs(),
                 };
                 w.contacts[t] = Contact {
-                    normal_world: n,
-                    ex_world: ex,
-                    ey_world: ey,
+                    normal_body: n_b,
+                    ex_body: ex,
+                    ey_body: ey,
                     p_contact_body: p_contact,
                     r_loaded_m: r_loaded,
                     station_m: sp.station_m,
@@ -467,9 +466,8 @@ impl System for FullModel<'_> {
                 let c = &w.contacts[t];
                 let input = &w.inputs[t];
                 let forces = w.forces[t];
-                let (n, fz, r_loaded) = (c.normal_world, input.fz_n, c.r_loaded_m);
-                let f_world = c.ex_world * forces.fx_n + c.ey_world * forces.fy_n + n * fz;
-                let f_body = rt * f_world;
+                let (n_b, fz, r_loaded) = (c.normal_body, input.fz_n, c.r_loaded_m);
+                let f_body = c.ex_body * forces.fx_n + c.ey_body * forces.fy_n + n_b * fz;
                 // Lateral part through the linkage: along the line from the contact patch to
                 // the roll centre, i.e. Fy at the roll centre plus the jacking force
                 // V = −Fy·h_rc/y on the body (the geometric load transfer), −V on the wheel.
@@ -483,7 +481,7 @@ impl System for FullModel<'_> {
                 // the whole pitch load transfer goes through the springs).
                 let f_lon = Vector3::new(f_body.x, 0.0, 0.0);
                 moment += c.p_contact_body.cross(&f_lon);
-                moment += rt * (n * forces.mz_nm);
+                moment += n_b * forces.mz_nm;
                 f_inplane += f_lat + f_lon;
                 f_station.z += f_body.z - jack;
                 fx_sum_r += forces.fx_n * r_loaded
