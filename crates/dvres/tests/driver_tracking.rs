@@ -147,19 +147,28 @@ fn drive(
     offset0: f64,
     settle_m: f64,
 ) -> (f64, f64) {
-    drive_traced(road, driver, speed, offset0, settle_m, &mut Vec::new())
+    drive_bicycle(
+        road,
+        driver,
+        &BIKE,
+        speed,
+        offset0,
+        settle_m,
+        &mut Vec::new(),
+    )
 }
 
-/// [`drive`], recording (station, offset, steering-wheel angle) every 0.01 s into `trace`.
-fn drive_traced(
+/// [`drive`] with the single-track vehicle `p`, recording (station, offset, steering-wheel
+/// angle) every 0.01 s into `trace`.
+fn drive_bicycle(
     road: &SpiralArcRoad,
     driver: &mut dyn Controller,
+    p: &Bicycle,
     speed: f64,
     offset0: f64,
     settle_m: f64,
     trace: &mut Vec<(f64, f64, f64)>,
 ) -> (f64, f64) {
-    let p = &BIKE;
     let dt = 0.001;
     let (mut x, mut y, mut psi, mut vy, mut r) = (0.0, offset0, 0.0, 0.0, 0.0);
     let mut steer_sw = 0.0;
@@ -218,13 +227,73 @@ fn drive_traced(
 }
 
 fn driver_vehicle() -> DriverVehicle {
+    driver_vehicle_of(&BIKE)
+}
+
+/// What the driver knows of the single-track vehicle `p`.
+fn driver_vehicle_of(p: &Bicycle) -> DriverVehicle {
     DriverVehicle {
-        wheelbase_m: BIKE.a + BIKE.b,
-        steering_ratio: BIKE.ratio,
-        understeer_gradient_rad_per_mps2: BIKE.understeer(),
-        mass_kg: BIKE.m,
+        wheelbase_m: p.a + p.b,
+        steering_ratio: p.ratio,
+        understeer_gradient_rad_per_mps2: p.understeer(),
+        mass_kg: p.m,
+        cornering_stiffness_total_npr: p.cf + p.cr,
         ..DriverVehicle::default()
     }
+}
+
+/// A loaded two-axle coach as a single-track model: 13 t, wheelbase 5.9 m, single front and
+/// dual rear tires (C 220 / 400 kN/rad per axle), yaw inertia 1.5·10⁵ kg·m². Its lateral
+/// time constant m·v/ΣC is 0.58 s at 100 km/h, against 0.24 s for [`BIKE`].
+const COACH: Bicycle = Bicycle {
+    m: 13_000.0,
+    iz: 150_000.0,
+    a: 3.5,
+    b: 2.4,
+    cf: 220_000.0,
+    cr: 400_000.0,
+    ratio: 20.0,
+};
+
+#[test]
+fn a_sluggish_coach_driver_leads_the_spiral_by_the_lag_its_preview_does_not_cover() {
+    // R 450 m behind an 80 m spiral at 100 km/h (noisy_survey curve 2's geometry).
+    let road = SpiralArcRoad::new(300.0, 80.0, 1.0 / 450.0);
+    let speed = 27.8;
+    let driver = |dv: DriverVehicle, lag_factor: f64| {
+        let mut params = DriverParams::default();
+        if let LateralLaw::Preview(p) = &mut params.lateral {
+            p.feedforward_lag_factor = lag_factor;
+        }
+        let mode = SpeedMode::Constant {
+            target_speed_mps: speed,
+        };
+        PreviewDriver::new(dv, params, mode).expect("valid")
+    };
+    let worst = |lag_factor: f64| {
+        let mut d = driver(driver_vehicle_of(&COACH), lag_factor);
+        drive_bicycle(&road, &mut d, &COACH, speed, 0.0, 0.0, &mut Vec::new()).0
+    };
+    let (without, with) = (worst(0.0), worst(1.0));
+    println!(
+        "coach at 100 km/h: max deviation {with:.3} m with the lag lead, {without:.3} m without"
+    );
+    assert!(
+        with < 0.8 * without && with < TRACKING_TOL_M,
+        "max deviation {with:.3} m with the lag lead, {without:.3} m without"
+    );
+    // A car's lag is inside its preview's own lead: the default changes nothing for it.
+    let car = |lag_factor: f64| {
+        drive(
+            &road,
+            &mut driver(driver_vehicle(), lag_factor),
+            speed,
+            0.0,
+            0.0,
+        )
+        .0
+    };
+    assert_eq!(car(0.0), car(1.0));
 }
 
 /// Tracking tolerance of the audit (issue 4: lateral deviation < 0.3 m at the recommended speed).

@@ -311,6 +311,7 @@ impl DriverVehicle {
         };
         let aero = vehicle.params().aero;
         let mass = vehicle.mass_kg().max(1.0);
+        let c_total = cf + cr;
         Self {
             wheelbase_m: l,
             steering_ratio: vehicle.steering_ratio(),
@@ -323,6 +324,11 @@ impl DriverVehicle {
                 * aero.drag_coefficient
                 * aero.frontal_area_m2
                 / mass,
+            cornering_stiffness_total_npr: if c_total > 0.0 {
+                c_total
+            } else {
+                DriverVehicle::default().cornering_stiffness_total_npr
+            },
             ..Self::default()
         }
     }

@@ -10,6 +10,9 @@
 //!
 //! and asks for the path curvature that cancels `gain` of that error over the preview,
 //! κ_cmd = κ_road(s + v·t_ff) − gain·2/L²·(y_p + ∫e dt / T_i),
+//! with the feed-forward lead t_ff = t_lead + f_lag·max(0, m·v/ΣC − L/(3v)): the part of the
+//! vehicle's lateral lag m·v/ΣC (single-track model) that the preview's own lead on a spiral,
+//! L/3, does not cover (zero for cars; 0.25 s for a loaded bus at 100 km/h),
 //! turned into a road-wheel angle by the steady-state single-track relation
 //! δ = κ_cmd·(l + K_us·v²) (seed 001, seed 004 understeer), and into a steering-wheel
 //! angle by the steering ratio. The integral term removes the steady offset that an
@@ -53,6 +56,10 @@ pub struct DriverVehicle {
     pub drag_per_mass_per_m: f64,
     /// Rolling-resistance coefficient. Default 0.012.
     pub rolling_resistance: f64,
+    /// Sum of the cornering stiffnesses of all tires, N/rad. With the mass it gives the
+    /// time constant m·v/ΣC of the lateral-velocity response to steering (single-track
+    /// model, seed 001 §3). Default 240 000 (four car tires of 60 kN/rad).
+    pub cornering_stiffness_total_npr: f64,
     /// Largest acceleration the driver asks of the powertrain, m/s². Default 3.0.
     pub max_drive_accel_mps2: f64,
     /// Largest braking deceleration the driver asks, m/s². Default 6.0.
@@ -70,6 +77,7 @@ impl Default for DriverVehicle {
             wheel_radius_m: 0.344,
             drag_per_mass_per_m: 0.5 * 1.2 * 0.36 * 1.8 / 1625.0,
             rolling_resistance: 0.012,
+            cornering_stiffness_total_npr: 240_000.0,
             max_drive_accel_mps2: 3.0,
             max_brake_decel_mps2: 6.0,
         }
@@ -101,6 +109,15 @@ pub struct PreviewParams {
     /// and that covers the actuator and yaw lags. Measured: 0.15 s made every class cut the
     /// entry of the R 80 m reverse pair of `mountain.json` at 50 km/h by 0.33 m, 0 by 0.26 m.
     pub feedforward_lead_s: f64,
+    /// Fraction f_lag of the vehicle's uncovered lateral lag added to the feed-forward lead
+    /// (module docs): max(0, m·v/ΣC − L/(3v)), where m·v/ΣC is the lag between a steering
+    /// input and the path curvature it makes (0.2 s for a car, 0.6 s for a loaded bus at
+    /// 100 km/h) and L/3 the lead the preview has of itself on a spiral. Default 1.0. Cars
+    /// are unaffected (their lag is inside L/3). Measured with the bus at 100 km/h on
+    /// `noisy_survey.csv` curve 2 (R 451 m between 80 m spirals): 0 drifts 0.30 m out on the
+    /// entry spiral, 1.0 holds 0.25 m; a lead of the whole lag m·v/ΣC instead made the cars
+    /// cut the R 80 m reverse pair of `mountain.json` by 0.34 m (0.26 m without).
+    pub feedforward_lag_factor: f64,
     /// Time constant with which the driver re-learns its car's steering response (road-wheel
     /// angle per path curvature: wheelbase and understeer) from what it feels, applied
     /// steering vs. path curvature r/v while cornering, s.
@@ -116,6 +133,7 @@ impl Default for PreviewParams {
             gain: 1.0,
             integral_time_s: 8.0,
             feedforward_lead_s: 0.0,
+            feedforward_lag_factor: 1.0,
             understeer_learning_s: 0.5,
         }
     }
@@ -260,9 +278,12 @@ impl PreviewSteering {
     ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
         let (y_p, l) = self.predicted_error_m(obs, road);
-        let kappa_ff = road
-            .centerline(obs.station_m + v * self.params.feedforward_lead_s)
-            .curvature_per_m;
+        // The vehicle's lag beyond the lead the preview has of itself (L/3 on a spiral).
+        let lag_s = vehicle.mass_kg * v / vehicle.cornering_stiffness_total_npr.max(1.0);
+        let missing_lead_s = (lag_s - l / (3.0 * v)).max(0.0);
+        let lead_s =
+            self.params.feedforward_lead_s + self.params.feedforward_lag_factor * missing_lead_s;
+        let kappa_ff = road.centerline(obs.station_m + v * lead_s).curvature_per_m;
         let k_p = self.params.gain * 2.0 / (l * l);
         let integral_m = if self.params.integral_time_s > 0.0 {
             // Bounded so that the integral corrects at most MAX_INTEGRAL_CURVATURE.
