@@ -94,6 +94,7 @@ fn heavy_duty_truck_and_bus_reach_the_rollover_criterion_at_lower_speeds_than_se
         .expect("the 79 t vehicle reaches LTR 0.8 below its top speed");
     let truck = rollover_kmh(&road, "truck").expect("the loaded truck reaches LTR 0.8");
     let bus = rollover_kmh(&road, "bus").expect("the laden bus reaches LTR 0.8");
+    println!("rollover limits, km/h: heavy_duty {heavy}, truck {truck}, bus {bus}, cars {cars}");
     assert!(heavy < cars, "heavy_duty {heavy} vs cars {cars}");
     assert!(truck < cars, "truck {truck} vs cars {cars}");
     assert!(bus < cars, "bus {bus} vs cars {cars}");
