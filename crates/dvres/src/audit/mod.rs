@@ -55,9 +55,10 @@ pub struct AuditOptions {
     pub model: ModelKind,
     /// Driver class of the operating-speed run (consistency). Default normal.
     pub driver_class: DriverClass,
-    /// Shortest approach before the curve, m. Default 100 (measured: with 50 m the start
-    /// transient of the bus at 100 km/h on `road-samples/noisy_survey.csv` curve 2 still
-    /// swings 0.35 m in the curve, with 100 m 0.30 m).
+    /// Shortest approach before the curve, m. Default 100 (measured with the bus at 100 km/h
+    /// on `road-samples/noisy_survey.csv` curve 2, before the driver led spirals by its
+    /// vehicle's lag: with 50 m the start transient still swung 0.35 m in the curve, with
+    /// 100 m 0.30 m; with that lead, 100 m holds 0.25 m).
     pub approach_min_m: f64,
     /// Approach length in seconds of driving at the run's speed, s. Default 3.
     pub approach_time_s: f64,

@@ -1,0 +1,88 @@
+//! Issue 4 must-show: closed-loop tracking. On every curve of `road-samples/`, each of the
+//! five classes driven at its own recommended speed (dry) keeps its lateral deviation from
+//! the lane centre under 0.3 m over the curve window.
+//!
+//! `cargo test -p dvres --test audit_tracking -- --nocapture` prints the table.
+
+use std::sync::atomic::AtomicBool;
+
+use dvres::audit::{
+    evaluate_run, run_audit, simulate_curve, AuditOptions, AuditPlan, Condition, ConditionSurface,
+};
+use dvres::driver::SpeedMode;
+use dvres::road::import;
+use dvres::units::kmh_to_mps;
+use dvres::vehicle::classes;
+
+/// Largest lateral deviation allowed at the recommended speed, m (issue 4).
+const TRACKING_TOL_M: f64 = 0.3;
+
+#[test]
+fn every_class_tracks_every_road_sample_curve_within_0_3_m_at_its_recommended_speed() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../road-samples");
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .expect("road-samples")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "csv"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "road-samples holds the sample roads");
+    let vehicles: Vec<_> = classes::ids()
+        .iter()
+        .filter_map(|id| classes::builtin(id))
+        .collect();
+    let options = AuditOptions::default();
+    let (mut worst, mut cells) = ((0.0_f64, String::new()), 0);
+    for file in files {
+        let name = file.file_name().map(|n| n.to_string_lossy().into_owned());
+        let name = name.unwrap_or_default();
+        let road = import(&std::fs::read(&file).expect("readable"), None)
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .road;
+        let plan = AuditPlan {
+            vehicles: vehicles.clone(),
+            conditions: vec![Condition::Dry],
+            options,
+        };
+        let report = run_audit(&road, &plan, &|_| {}, &AtomicBool::new(false)).expect("audit");
+        let surface = ConditionSurface::new(&road, Condition::Dry);
+        for (curve, result) in road.curves().iter().zip(&report.curves) {
+            let mut line = format!("{name} curve {}:", result.curve.curve_no);
+            for r in &result.results {
+                let v = vehicles
+                    .iter()
+                    .find(|v| v.id() == r.vehicle)
+                    .expect("class");
+                let kmh = r.recommended_speed_kmh;
+                assert!(kmh > 0.0, "{name} {}: no speed recommended", r.vehicle);
+                let mps = kmh_to_mps(kmh);
+                let mode = SpeedMode::Constant {
+                    target_speed_mps: mps,
+                };
+                let run = simulate_curve(v, &surface, curve, mode, mps, &options).expect("run");
+                let ev = evaluate_run(&run.telemetry, &surface, curve, v.width_m(), kmh);
+                let dev = ev.metrics.lateral_deviation_max_m;
+                line += &format!(" {} {kmh}/{dev:.3}", r.vehicle);
+                if dev > worst.0 {
+                    worst = (
+                        dev,
+                        format!("{name} curve {} {}", result.curve.curve_no, r.vehicle),
+                    );
+                }
+                cells += 1;
+            }
+            println!("{line}");
+        }
+    }
+    println!(
+        "largest deviation {:.3} m ({}) over {cells} cells",
+        worst.0, worst.1
+    );
+    assert!(cells > 0);
+    assert!(
+        worst.0 < TRACKING_TOL_M,
+        "{}: {:.3} m from the lane centre",
+        worst.1,
+        worst.0
+    );
+}
