@@ -8,10 +8,8 @@ use std::sync::atomic::AtomicBool;
 
 use dvres::audit::recommend::HELD_SPEED_SHARE;
 use dvres::audit::{
-    audit_cell, evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface,
-    CurveResult,
+    audit_cell, constant_speed_run, AuditOptions, Condition, ConditionSurface, CurveResult,
 };
-use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
 
@@ -47,21 +45,16 @@ fn heavy_duty_cell(road: &Road) -> CurveResult {
 /// Lowest speed over the curve window of one constant-speed run, km/h.
 fn held_kmh(road: &Road, speed_kmh: f64) -> f64 {
     let v = classes::builtin("heavy_duty").expect("class");
-    let curve = &road.curves()[0];
     let surface = ConditionSurface::new(road, Condition::Dry);
-    let mps = speed_kmh / 3.6;
-    let run = simulate_curve(
+    constant_speed_run(
         &v,
         &surface,
-        curve,
-        SpeedMode::Constant {
-            target_speed_mps: mps,
-        },
-        mps,
+        &road.curves()[0],
+        speed_kmh,
         &AuditOptions::default(),
     )
-    .expect("run");
-    evaluate_run(&run.telemetry, &surface, curve, v.width_m(), speed_kmh).curve_speed_min_kmh
+    .expect("run")
+    .curve_speed_min_kmh
 }
 
 /// Rounding step of the recommendation (`AuditOptions::speed_step_kmh` default), km/h.

@@ -3,8 +3,7 @@
 //! the point-mass closed form v²/(gR) − e (seed 002 eq. 7 over the weight) within 3 %, and the
 //! point-mass lateral force F_lf (eq. 7) its closed form m·(v²/R·cos α − g·sin α).
 
-use dvres::audit::{evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface};
-use dvres::driver::SpeedMode;
+use dvres::audit::{constant_speed_run, AuditOptions, Condition, ConditionSurface};
 use dvres::road::import;
 use dvres::units::G_MPS2;
 use dvres::vehicle::classes;
@@ -42,19 +41,8 @@ fn suv_friction_demand_on_a_500_m_arc_at_100_kmh_equals_v2_over_gr_minus_e_withi
     let suv = classes::builtin("suv").expect("suv");
     let surface = ConditionSurface::new(&road, Condition::Measured);
     let v = SPEED_KMH / 3.6;
-    let run = simulate_curve(
-        &suv,
-        &surface,
-        &curve,
-        SpeedMode::Constant {
-            target_speed_mps: v,
-        },
-        v,
-        &AuditOptions::default(),
-    )
-    .expect("run");
-    let ev = evaluate_run(&run.telemetry, &surface, &curve, suv.width_m(), SPEED_KMH);
-
+    let ev = constant_speed_run(&suv, &surface, &curve, SPEED_KMH, &AuditOptions::default())
+        .expect("run");
     let expected = v * v / (G_MPS2 * RADIUS_M) - SUPERELEVATION;
     let rel = (ev.friction_demand_mean - expected).abs() / expected;
     assert!(

@@ -7,9 +7,9 @@
 use std::sync::atomic::AtomicBool;
 
 use dvres::audit::{
-    audit_cell, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion, CurveResult,
+    audit_cell, constant_speed_run, AuditOptions, Condition, ConditionSurface, Criterion,
+    CurveResult,
 };
-use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
 
@@ -115,25 +115,9 @@ fn tracking_at_recommended_speed(vehicle: &str) {
     let v = classes::builtin(vehicle).expect("class");
     let curve = &road.curves()[0];
     let surface = ConditionSurface::new(&road, Condition::Dry);
-    let speed = r.recommended_speed_kmh / 3.6;
-    let run = simulate_curve(
-        &v,
-        &surface,
-        curve,
-        SpeedMode::Constant {
-            target_speed_mps: speed,
-        },
-        speed,
-        &AuditOptions::default(),
-    )
-    .expect("run");
-    let ev = dvres::audit::evaluate_run(
-        &run.telemetry,
-        &surface,
-        curve,
-        v.width_m(),
-        r.recommended_speed_kmh,
-    );
+    let options = AuditOptions::default();
+    let ev =
+        constant_speed_run(&v, &surface, curve, r.recommended_speed_kmh, &options).expect("run");
     assert!(
         ev.metrics.lateral_deviation_max_m < TRACKING_TOL_M,
         "{vehicle} at {} km/h deviates {:.3} m",

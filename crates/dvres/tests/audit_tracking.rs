@@ -7,11 +7,9 @@
 use std::sync::atomic::AtomicBool;
 
 use dvres::audit::{
-    evaluate_run, run_audit, simulate_curve, AuditOptions, AuditPlan, Condition, ConditionSurface,
+    constant_speed_run, run_audit, AuditOptions, AuditPlan, Condition, ConditionSurface,
 };
-use dvres::driver::SpeedMode;
 use dvres::road::import;
-use dvres::units::kmh_to_mps;
 use dvres::vehicle::classes;
 
 /// Largest lateral deviation allowed at the recommended speed, m (issue 4).
@@ -55,12 +53,7 @@ fn every_class_tracks_every_road_sample_curve_within_0_3_m_at_its_recommended_sp
                     .expect("class");
                 let kmh = r.recommended_speed_kmh;
                 assert!(kmh > 0.0, "{name} {}: no speed recommended", r.vehicle);
-                let mps = kmh_to_mps(kmh);
-                let mode = SpeedMode::Constant {
-                    target_speed_mps: mps,
-                };
-                let run = simulate_curve(v, &surface, curve, mode, mps, &options).expect("run");
-                let ev = evaluate_run(&run.telemetry, &surface, curve, v.width_m(), kmh);
+                let ev = constant_speed_run(v, &surface, curve, kmh, &options).expect("run");
                 let dev = ev.metrics.lateral_deviation_max_m;
                 line += &format!(" {} {kmh}/{dev:.3}", r.vehicle);
                 if dev > worst.0 {

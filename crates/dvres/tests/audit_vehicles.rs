@@ -7,10 +7,9 @@ use std::sync::atomic::AtomicBool;
 
 use dvres::audit::limits::{find_limit, RunCache, SearchBounds, Verdict};
 use dvres::audit::{
-    audit_cell, evaluate_run, simulate_curve, AuditOptions, Condition, ConditionSurface, Criterion,
+    audit_cell, constant_speed_run, AuditOptions, Condition, ConditionSurface, Criterion,
     CurveResult, Outcome, RunEvaluation,
 };
-use dvres::driver::SpeedMode;
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
 
@@ -49,18 +48,7 @@ fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
     let surface = ConditionSurface::new(road, Condition::Dry);
     let options = AuditOptions::default();
     let mut cache = RunCache::new(|speed_kmh: f64| {
-        let mps = speed_kmh / 3.6;
-        simulate_curve(
-            &v,
-            &surface,
-            &curve,
-            SpeedMode::Constant {
-                target_speed_mps: mps,
-            },
-            mps,
-            &options,
-        )
-        .map(|run| evaluate_run(&run.telemetry, &surface, &curve, v.width_m(), speed_kmh))
+        constant_speed_run(&v, &surface, &curve, speed_kmh, &options)
     });
     let verdict = |_: f64, ev: &RunEvaluation| {
         let ltr = ev.rollover_ltr;
@@ -151,21 +139,9 @@ fn heavy_duty_holds_its_lane_at_30_kmh_on_the_sharp_curve() {
 /// One constant-speed closed-loop run through the curve, evaluated.
 fn run_at(road: &Road, vehicle: &str, speed_kmh: f64) -> RunEvaluation {
     let v = classes::builtin(vehicle).expect("class");
-    let curve = &road.curves()[0];
     let surface = ConditionSurface::new(road, Condition::Dry);
-    let mps = speed_kmh / 3.6;
-    let run = simulate_curve(
-        &v,
-        &surface,
-        curve,
-        SpeedMode::Constant {
-            target_speed_mps: mps,
-        },
-        mps,
-        &AuditOptions::default(),
-    )
-    .expect("run");
-    evaluate_run(&run.telemetry, &surface, curve, v.width_m(), speed_kmh)
+    let options = AuditOptions::default();
+    constant_speed_run(&v, &surface, &road.curves()[0], speed_kmh, &options).expect("run")
 }
 
 #[test]

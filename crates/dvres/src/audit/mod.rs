@@ -27,7 +27,7 @@ pub use report::{
     Assumptions, AuditReport, Consistency, Criterion, CurveReport, CurveResult, Limits, Outcome,
     RoadInfo, RunMetrics,
 };
-pub use run::{audit_cell, run_audit, simulate_curve, CurveRun};
+pub use run::{audit_cell, constant_speed_run, run_audit, simulate_curve, CurveRun};
 
 use serde::{Deserialize, Serialize};
 

@@ -108,6 +108,29 @@ fn diverged_evaluation(speed_kmh: f64, axles: usize) -> RunEvaluation {
     }
 }
 
+/// One constant-speed closed-loop run of `vehicle` through `curve` at `speed_kmh`, evaluated
+/// (DESIGN §6 metrics over the curve window): the unit of work of the limit-speed search.
+pub fn constant_speed_run(
+    vehicle: &Vehicle,
+    road: &dyn Surface,
+    curve: &Curve,
+    speed_kmh: f64,
+    options: &AuditOptions,
+) -> Result<RunEvaluation, AuditError> {
+    let v = kmh_to_mps(speed_kmh);
+    let mode = SpeedMode::Constant {
+        target_speed_mps: v,
+    };
+    let run = simulate_curve(vehicle, road, curve, mode, v, options)?;
+    Ok(evaluate_run(
+        &run.telemetry,
+        road,
+        curve,
+        vehicle.width_m(),
+        speed_kmh,
+    ))
+}
+
 /// The reference speed of a curve: posted, else design, km/h.
 fn reference_speed_kmh(curve: &Curve) -> Option<f64> {
     curve.posted_speed_kmh.or(curve.design_speed_kmh)
@@ -132,26 +155,10 @@ pub fn audit_cell(
         if cancel.load(Ordering::Relaxed) {
             return Err(AuditError::Cancelled);
         }
-        let v = kmh_to_mps(speed_kmh);
-        let result = simulate_curve(
-            vehicle,
-            &surface,
-            curve,
-            SpeedMode::Constant {
-                target_speed_mps: v,
-            },
-            v,
-            options,
-        );
+        let result = constant_speed_run(vehicle, &surface, curve, speed_kmh, options);
         on_run();
         match result {
-            Ok(run) => Ok(evaluate_run(
-                &run.telemetry,
-                &surface,
-                curve,
-                width,
-                speed_kmh,
-            )),
+            Ok(ev) => Ok(ev),
             Err(AuditError::Sim {
                 source: SimError::Diverged { .. },
                 ..
