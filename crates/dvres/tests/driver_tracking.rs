@@ -147,19 +147,10 @@ fn drive(
     offset0: f64,
     settle_m: f64,
 ) -> (f64, f64) {
-    drive_bicycle(
-        road,
-        driver,
-        &BIKE,
-        speed,
-        offset0,
-        settle_m,
-        &mut Vec::new(),
-    )
+    drive_bicycle(road, driver, &BIKE, speed, offset0, settle_m)
 }
 
-/// [`drive`] with the single-track vehicle `p`, recording (station, offset, steering-wheel
-/// angle) every 0.01 s into `trace`.
+/// [`drive`] with the single-track vehicle `p`.
 fn drive_bicycle(
     road: &SpiralArcRoad,
     driver: &mut dyn Controller,
@@ -167,7 +158,6 @@ fn drive_bicycle(
     speed: f64,
     offset0: f64,
     settle_m: f64,
-    trace: &mut Vec<(f64, f64, f64)>,
 ) -> (f64, f64) {
     let dt = 0.001;
     let (mut x, mut y, mut psi, mut vy, mut r) = (0.0, offset0, 0.0, 0.0, 0.0);
@@ -201,7 +191,6 @@ fn drive_bicycle(
                 steer_wheel_rad: steer_sw,
             };
             steer_sw = driver.command(&obs, road, 0.01).steer_wheel_rad;
-            trace.push((s, d, steer_sw));
             if s > settle_m {
                 max_dev = max_dev.max(d.abs());
             }
@@ -272,7 +261,7 @@ fn a_sluggish_coach_driver_leads_the_spiral_by_the_lag_its_preview_does_not_cove
     };
     let worst = |lag_factor: f64| {
         let mut d = driver(driver_vehicle_of(&COACH), lag_factor);
-        drive_bicycle(&road, &mut d, &COACH, speed, 0.0, 0.0, &mut Vec::new()).0
+        drive_bicycle(&road, &mut d, &COACH, speed, 0.0, 0.0).0
     };
     let (without, with) = (worst(0.0), worst(1.0));
     println!(
