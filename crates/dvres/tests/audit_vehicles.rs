@@ -65,10 +65,10 @@ fn rollover_kmh(road: &Road, vehicle: &str) -> Option<f64> {
     });
     let verdict = |_: f64, ev: &RunEvaluation| {
         let ltr = ev.rollover_ltr;
-        Verdict {
-            fails: ltr >= LTR_LIMIT || ev.metrics.outcome == Outcome::Rollover,
-            margin: ltr - LTR_LIMIT,
-        }
+        Verdict::new(
+            ltr >= LTR_LIMIT || ev.metrics.outcome == Outcome::Rollover,
+            ltr - LTR_LIMIT,
+        )
     };
     let top = mps_to_kmh(v.max_speed_mps()).min(160.0);
     let bounds = SearchBounds {

@@ -4,8 +4,9 @@
 //! when it passes): rollover `ltr_max − ltr_limit`, comfort `demand − f_AASHTO(V)`, side
 //! friction `F_RMS − (1 − δ)·F_RMS(side_slip_kmh)`, side slip `util_max − 0.98`, lane
 //! departure `|offset| + w/2 − lane/2`. The search brackets the limit from a closed-form
-//! estimate (point mass, static rollover threshold), stepping outward with growing steps,
-//! then closes the bracket to ≤ `tolerance_kmh` by a safeguarded secant on the margin
+//! estimate (point mass, static rollover threshold), stepping outward toward the limit each
+//! run estimates for its criterion ([`Verdict::crossing_kmh`]) or, without one, with growing
+//! steps, then closes the bracket to ≤ `tolerance_kmh` by a safeguarded secant on the margin
 //! placed ±0.45·tolerance around its root estimate (bisection when the secant stalls).
 //! Runs are cached by speed (0.1 km/h grid) and shared by all criteria of a result, so one
 //! run gives every criterion's verdict.
@@ -27,6 +28,22 @@ pub struct Verdict {
     /// Continuous margin, same sign convention (positive = beyond the limit); used to place
     /// the next run. Need not be exact, only monotone near the limit.
     pub margin: f64,
+    /// Where this run alone puts the criterion's limit, km/h (the margin's zero under a
+    /// scaling law of the criterion, e.g. the point mass's demand ∝ v²), or `None`. It only
+    /// places the next test speed while the limit is not yet bracketed; every verdict still
+    /// comes from a run.
+    pub crossing_kmh: Option<f64>,
+}
+
+impl Verdict {
+    /// A verdict with no estimate of where the limit lies.
+    pub fn new(fails: bool, margin: f64) -> Self {
+        Self {
+            fails,
+            margin,
+            crossing_kmh: None,
+        }
+    }
 }
 
 /// Runs of one curve × vehicle × condition, cached by speed.
@@ -125,9 +142,10 @@ pub fn find_limit_on_grid<E>(
     let hi = bounds.max_kmh.max(lo);
     let grid = grid_kmh.max(SPEED_GRID_KMH);
     let tol = bounds.tolerance_kmh.max(2.0 * SPEED_GRID_KMH).max(grid);
-    // (speed, margin) of the tightest known pass and fail.
+    // (speed, margin) of the tightest known pass and fail, and the limit each estimates.
     let mut pass: Option<(f64, f64)> = None;
     let mut fail: Option<(f64, f64)> = None;
+    let (mut pass_crossing, mut fail_crossing) = (None, None);
     let mut seen: Vec<(f64, Verdict)> = cache
         .evaluations()
         .filter(|(v, _)| *v >= lo - 1e-9 && *v <= hi + 1e-9)
@@ -138,9 +156,11 @@ pub fn find_limit_on_grid<E>(
         if vd.fails {
             if fail.is_none() {
                 fail = Some((v, vd.margin));
+                fail_crossing = vd.crossing_kmh;
             }
         } else if fail.is_none() {
             pass = Some((v, vd.margin));
+            pass_crossing = vd.crossing_kmh;
         }
     }
     let eval = |cache: &mut RunCache<'_, E>, v: f64| -> Result<Verdict, E> {
@@ -164,11 +184,17 @@ pub fn find_limit_on_grid<E>(
         let vd = eval(cache, g)?;
         if vd.fails {
             fail = Some((g, vd.margin));
+            fail_crossing = vd.crossing_kmh;
         } else {
             pass = Some((g, vd.margin));
+            pass_crossing = vd.crossing_kmh;
         }
     }
-    // 2. Bracket by stepping outward with growing steps.
+    // 2. Bracket by stepping outward: to just past the limit the last run estimates (aimed
+    // 0.45·tol beyond it, so the bracket it closes is already narrow), at most
+    // MAX_ESTIMATED_STEPS times, else with growing steps.
+    const MAX_ESTIMATED_STEPS: u32 = 3;
+    let mut estimated_steps = 0;
     let mut step = (0.1 * g).max(5.0);
     while fail.is_none() {
         let Some((p, _)) = pass else { break };
@@ -178,14 +204,25 @@ pub fn find_limit_on_grid<E>(
                 fail_kmh: None,
             });
         }
-        let v = snap((p + step).min(hi)).max(speed_of(key((p + grid).min(hi))));
+        let next = speed_of(key((p + grid).min(hi)));
+        let v = match pass_crossing {
+            Some(c) if c > p && estimated_steps < MAX_ESTIMATED_STEPS => {
+                estimated_steps += 1;
+                snap((c + 0.45 * tol).min(hi)).max(next)
+            }
+            _ => {
+                let v = snap((p + step).min(hi)).max(next);
+                step *= 1.6;
+                v
+            }
+        };
         let vd = eval(cache, v)?;
         if vd.fails {
             fail = Some((v, vd.margin));
         } else {
             pass = Some((v, vd.margin));
+            pass_crossing = vd.crossing_kmh;
         }
-        step *= 1.6;
     }
     while pass.is_none() {
         let Some((f, _)) = fail else { break };
@@ -195,14 +232,25 @@ pub fn find_limit_on_grid<E>(
                 fail_kmh: Some(f),
             });
         }
-        let v = snap((f - step).max(lo)).min(speed_of(key((f - grid).max(lo))));
+        let next = speed_of(key((f - grid).max(lo)));
+        let v = match fail_crossing {
+            Some(c) if c < f && estimated_steps < MAX_ESTIMATED_STEPS => {
+                estimated_steps += 1;
+                snap((c - 0.45 * tol).max(lo)).min(next)
+            }
+            _ => {
+                let v = snap((f - step).max(lo)).min(next);
+                step *= 1.6;
+                v
+            }
+        };
         let vd = eval(cache, v)?;
         if vd.fails {
             fail = Some((v, vd.margin));
+            fail_crossing = vd.crossing_kmh;
         } else {
             pass = Some((v, vd.margin));
         }
-        step *= 1.6;
     }
     let (Some(mut p), Some(mut f)) = (pass, fail) else {
         // Neither known (empty range): evaluate the lower bound and report it.
@@ -343,9 +391,8 @@ pub(crate) mod tests {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 5.0, ltr_per_g)));
         // Analytic: ltr = 2·(v²/gR − e) = 0.8 → v = √(gR(0.4 + e)).
         let exact = crate::units::mps_to_kmh(((0.4 + e) * G_MPS2 * r).sqrt());
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
-            fails: ev.metrics.ltr_max >= 0.8,
-            margin: ev.metrics.ltr_max - 0.8,
+        let verdict = |_: f64, ev: &RunEvaluation| {
+            Verdict::new(ev.metrics.ltr_max >= 0.8, ev.metrics.ltr_max - 0.8)
         };
         let s = find_limit(&mut cache, &verdict, 0.7 * exact, BOUNDS).expect("runs");
         let (p, f) = (s.pass_kmh.expect("a pass"), s.fail_kmh.expect("a fail"));
@@ -355,11 +402,31 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn a_search_that_knows_where_each_run_puts_the_limit_brackets_it_in_three_runs() {
+        let (r, e) = (120.0, 0.04);
+        let exact = crate::units::mps_to_kmh(((0.4 + e) * G_MPS2 * r).sqrt());
+        let threshold = |ev: &RunEvaluation, crossing_kmh: Option<f64>| Verdict {
+            crossing_kmh,
+            ..Verdict::new(ev.metrics.ltr_max >= 0.8, ev.metrics.ltr_max - 0.8)
+        };
+        let mut runs = Vec::new();
+        for crossing in [None, Some(exact)] {
+            let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 5.0, 2.0)));
+            let verdict = |_: f64, ev: &RunEvaluation| threshold(ev, crossing);
+            let s = find_limit(&mut cache, &verdict, 0.7 * exact, BOUNDS).expect("runs");
+            let (p, f) = (s.pass_kmh.expect("a pass"), s.fail_kmh.expect("a fail"));
+            assert!(f - p <= 1.0 + 1e-9 && p <= exact && exact <= f, "{p}–{f}");
+            runs.push(cache.runs());
+        }
+        assert!(runs[1] <= 3, "{} runs with the estimate", runs[1]);
+        assert!(runs[1] < runs[0], "{runs:?}");
+    }
+
+    #[test]
     fn limit_search_reports_no_failure_up_to_the_top_speed_as_none() {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 5000.0, 0.02, 1.0, 1.0)));
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
-            fails: ev.metrics.ltr_max >= 0.8,
-            margin: ev.metrics.ltr_max - 0.8,
+        let verdict = |_: f64, ev: &RunEvaluation| {
+            Verdict::new(ev.metrics.ltr_max >= 0.8, ev.metrics.ltr_max - 0.8)
         };
         let s = find_limit(&mut cache, &verdict, 100.0, BOUNDS).expect("runs");
         assert_eq!(s.fail_kmh, None);
@@ -369,9 +436,8 @@ pub(crate) mod tests {
     #[test]
     fn limit_search_reports_a_failure_at_the_lowest_speed_with_no_pass() {
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, 10.0, -0.5, 0.1, 1.0)));
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
-            fails: ev.metrics.friction_utilisation_max >= 0.98,
-            margin: 1.0,
+        let verdict = |_: f64, ev: &RunEvaluation| {
+            Verdict::new(ev.metrics.friction_utilisation_max >= 0.98, 1.0)
         };
         let s = find_limit(&mut cache, &verdict, 50.0, BOUNDS).expect("runs");
         assert_eq!(s.pass_kmh, None);
@@ -383,9 +449,8 @@ pub(crate) mod tests {
         let (r, e) = (120.0, 0.04);
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 5.0, 2.0)));
         let exact = crate::units::mps_to_kmh(((0.4 + e) * G_MPS2 * r).sqrt());
-        let verdict = |_: f64, ev: &RunEvaluation| Verdict {
-            fails: ev.metrics.ltr_max >= 0.8,
-            margin: ev.metrics.ltr_max - 0.8,
+        let verdict = |_: f64, ev: &RunEvaluation| {
+            Verdict::new(ev.metrics.ltr_max >= 0.8, ev.metrics.ltr_max - 0.8)
         };
         let coarse = SearchBounds {
             tolerance_kmh: 5.0,
@@ -426,9 +491,8 @@ pub(crate) mod tests {
         let (r, e) = (300.0, 0.05);
         let mut cache = RunCache::new(|v| Ok::<_, ()>(point_mass_run(v, r, e, 0.8, 1.5)));
         let ltr = |lim: f64| {
-            move |_: f64, ev: &RunEvaluation| Verdict {
-                fails: ev.metrics.ltr_max >= lim,
-                margin: ev.metrics.ltr_max - lim,
+            move |_: f64, ev: &RunEvaluation| {
+                Verdict::new(ev.metrics.ltr_max >= lim, ev.metrics.ltr_max - lim)
             }
         };
         let first = find_limit(&mut cache, &ltr(0.5), 100.0, BOUNDS).expect("runs");

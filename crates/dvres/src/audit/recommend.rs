@@ -101,11 +101,70 @@ pub struct Recommendation {
 /// Side slip: a tire or axle at its own peak, or worse than leaving the lane (spin,
 /// rollover). A lane departure without a tire at its limit is a tracking failure, counted
 /// by the lane-departure criterion only.
-fn slip_verdict(ev: &RunEvaluation) -> Verdict {
+fn slip_verdict(inp: &LimitInputs, v_kmh: f64, ev: &RunEvaluation) -> Verdict {
     Verdict {
         fails: ev.at_friction_limit || ev.metrics.outcome >= Outcome::LossOfControl,
         margin: ev.metrics.friction_utilisation_max - SLIP_UTILISATION,
+        crossing_kmh: demand_scaled_crossing_kmh(
+            inp,
+            v_kmh,
+            ev,
+            ev.metrics.friction_utilisation_max,
+            SLIP_UTILISATION,
+        ),
     }
+}
+
+/// Least mean demand of a run whose other quantities are scaled by it, below which the
+/// scaling says nothing (a run on a banked curve near its balance speed).
+const MIN_SCALING_DEMAND: f64 = 0.02;
+
+/// The speed, km/h, at which a quantity that grows with the tires' net lateral demand (a
+/// tire's friction utilisation, the LTR, F_RMS) reaches `target`, from one run at `v_kmh`
+/// where it is `value` at the run's mean demand d₀ ([`RunEvaluation::friction_demand_mean`]):
+/// the quantity taken ∝ demand, and the demand by point-mass scaling
+/// d(v) = (v/v₀)²·(d₀ + e) − e. `None` when the run says too little (demand below
+/// [`MIN_SCALING_DEMAND`], a value that is not positive and finite).
+fn demand_scaled_crossing_kmh(
+    inp: &LimitInputs,
+    v_kmh: f64,
+    ev: &RunEvaluation,
+    value: f64,
+    target: f64,
+) -> Option<f64> {
+    let d0 = ev.friction_demand_mean;
+    let e = inp.superelevation;
+    if !(d0 >= MIN_SCALING_DEMAND && d0.is_finite() && value > 0.0 && value.is_finite()) {
+        return None;
+    }
+    let ratio = (d0 * target / value + e) / (d0 + e);
+    (ratio > 0.0).then(|| v_kmh * ratio.sqrt())
+}
+
+/// The speed, km/h, at which the demand of a run at `v_kmh` (point-mass scaling as in
+/// [`demand_scaled_crossing_kmh`]) meets the AASHTO factor f(V), found by bisection on the
+/// search range (f falls and the demand rises with V); `None` under
+/// [`MIN_SCALING_DEMAND`] or when they do not cross in the range.
+fn comfort_crossing_kmh(inp: &LimitInputs, v_kmh: f64, ev: &RunEvaluation) -> Option<f64> {
+    let d0 = ev.friction_demand_mean;
+    let e = inp.superelevation;
+    if !(d0 >= MIN_SCALING_DEMAND && d0.is_finite() && d0 + e > 0.0) {
+        return None;
+    }
+    let excess = |v: f64| (v / v_kmh).powi(2) * (d0 + e) - e - aashto_side_friction(v);
+    let (mut lo, mut hi) = (inp.bounds.min_kmh, inp.bounds.max_kmh);
+    if excess(lo) > 0.0 || excess(hi) < 0.0 {
+        return None;
+    }
+    while hi - lo > 0.05 {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// A friction event (module docs): a loaded tire or an axle at its limit, or a loss of
@@ -150,8 +209,9 @@ fn comfort_search<E>(
     let verdict = |v: f64, ev: &RunEvaluation| {
         let margin = ev.friction_demand_mean - aashto_side_friction(v);
         Verdict {
-            fails: margin > 0.0 || slip_verdict(ev).fails,
+            fails: margin > 0.0 || slip_verdict(inp, v, ev).fails,
             margin,
+            crossing_kmh: comfort_crossing_kmh(inp, v, ev),
         }
     };
     pass.find(cache, &verdict, guess)
@@ -169,7 +229,11 @@ fn side_slip_search<E>(
     inp: &LimitInputs,
     pass: Pass,
 ) -> Result<LimitSearch, E> {
-    pass.find(cache, &|_, ev| slip_verdict(ev), slip_guess_kmh(inp))
+    pass.find(
+        cache,
+        &|v, ev| slip_verdict(inp, v, ev),
+        slip_guess_kmh(inp),
+    )
 }
 
 /// The side-friction reference (module docs): the first failing side-slip speed when that
@@ -186,9 +250,16 @@ fn side_friction_reference_kmh<E>(
     if friction_event(cache.get(v_ss)?, inp.ltr_limit) {
         return Ok(Some(v_ss));
     }
-    let verdict = |_: f64, ev: &RunEvaluation| Verdict {
+    let verdict = |v: f64, ev: &RunEvaluation| Verdict {
         fails: friction_event(ev, inp.ltr_limit),
         margin: ev.metrics.friction_utilisation_max - SLIP_UTILISATION,
+        crossing_kmh: demand_scaled_crossing_kmh(
+            inp,
+            v,
+            ev,
+            ev.metrics.friction_utilisation_max,
+            SLIP_UTILISATION,
+        ),
     };
     Ok(pass
         .find(cache, &verdict, slip_guess_kmh(inp).max(v_ss))?
@@ -220,11 +291,12 @@ fn side_friction_search<E>(
     let f_allowed = (1.0 - inp.safety_margin) * f_ref;
     let d_ref = kmh_to_mps(v_ref).powi(2) / (G_MPS2 * inp.radius_m) - inp.superelevation;
     let guess = speed_for_demand_kmh(inp, (1.0 - inp.safety_margin) * d_ref);
-    let verdict = |_: f64, ev: &RunEvaluation| {
+    let verdict = |v: f64, ev: &RunEvaluation| {
         let margin = (ev.f_rms_inward_n - f_allowed) / f_allowed.abs().max(1.0);
         Verdict {
             fails: margin > 0.0 || friction_event(ev, inp.ltr_limit),
             margin,
+            crossing_kmh: demand_scaled_crossing_kmh(inp, v, ev, ev.f_rms_inward_n, f_allowed),
         }
     };
     pass.find(cache, &verdict, guess)
@@ -241,11 +313,12 @@ fn rollover_search<E>(
 ) -> Result<LimitSearch, E> {
     let guess = 0.9 * speed_for_demand_kmh(inp, inp.ltr_limit * inp.rollover_threshold_g);
     let ltr_limit = inp.ltr_limit;
-    let verdict = |_: f64, ev: &RunEvaluation| {
+    let verdict = |v: f64, ev: &RunEvaluation| {
         let margin = ev.rollover_ltr - ltr_limit;
         Verdict {
             fails: margin >= 0.0 || ev.metrics.outcome == Outcome::Rollover,
             margin,
+            crossing_kmh: demand_scaled_crossing_kmh(inp, v, ev, ev.rollover_ltr, ltr_limit),
         }
     };
     pass.find(cache, &verdict, guess)
@@ -260,9 +333,11 @@ fn lane_departure_search<E>(
     pass: Pass,
 ) -> Result<LimitSearch, E> {
     let guess = side_slip.fail_kmh.unwrap_or_else(|| slip_guess_kmh(inp)) * 1.05;
-    let verdict = |_: f64, ev: &RunEvaluation| Verdict {
-        fails: ev.metrics.outcome >= Outcome::LaneDeparture,
-        margin: ev.metrics.lane_edge_excess_m,
+    let verdict = |_: f64, ev: &RunEvaluation| {
+        Verdict::new(
+            ev.metrics.outcome >= Outcome::LaneDeparture,
+            ev.metrics.lane_edge_excess_m,
+        )
     };
     pass.find(cache, &verdict, guess)
 }
@@ -725,6 +800,29 @@ mod tests {
         let rec = recommend(&mut cache, &inputs(r, e, 0.82), 5.0).expect("runs");
         assert_eq!(rec.side_friction_reference_kmh, rec.searches[0].fail_kmh);
         assert!(rec.limits.side_friction_kmh.is_some(), "{:?}", rec.limits);
+    }
+
+    #[test]
+    fn one_point_mass_run_places_the_rollover_and_comfort_limits_exactly() {
+        // LTR = 2·(v²/gR − e) and the demand itself scale as the estimate assumes, so the
+        // estimate from a run far below the limit is the closed form.
+        let (r, e) = (120.0, 0.04);
+        let inp = inputs(r, e, 5.0);
+        let v0 = 50.0;
+        let ev = point_mass_run(v0, r, e, 5.0, 2.0);
+        let exact = mps_to_kmh(((0.4 + e) * G_MPS2 * r).sqrt());
+        let est =
+            demand_scaled_crossing_kmh(&inp, v0, &ev, ev.rollover_ltr, 0.8).expect("an estimate");
+        assert!((est - exact).abs() < 1e-9, "{est} vs {exact}");
+        let comfort = comfort_crossing_kmh(&inp, v0, &ev).expect("a crossing");
+        let closed = point_mass_comfort_speed_kmh(r, e).expect("a comfort speed");
+        assert!((comfort - closed).abs() < 0.1, "{comfort} vs {closed}");
+        // A run near the curve's balance speed says nothing.
+        let balanced = point_mass_run(mps_to_kmh((e * G_MPS2 * r).sqrt()), r, e, 5.0, 2.0);
+        assert_eq!(
+            demand_scaled_crossing_kmh(&inp, 40.0, &balanced, 0.01, 0.8),
+            None
+        );
     }
 
     #[test]

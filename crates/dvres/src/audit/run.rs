@@ -15,7 +15,7 @@ use super::report::{
     Assumptions, AuditReport, ConditionFriction, CurveReport, CurveResult, DriverAssumptions,
     FrictionAssumptions, Outcome, ResultTraces, RoadInfo, RunMetrics, RunTrace, TireFriction,
 };
-use super::vehicle::AuditVehicleRef;
+use super::vehicle::{AuditVehicle, AuditVehicleRef};
 use super::{AuditError, AuditOptions, AuditPlan, Condition, ConditionSurface, Progress};
 use crate::driver::{ActuatorParams, SpeedMode};
 use crate::road::{Curve, DirectedRoad, Road, Surface, TravelDirection};
@@ -234,7 +234,8 @@ pub fn audit_cell<'v>(
     cancel: &AtomicBool,
 ) -> Result<CurveResult, AuditError> {
     let leg = Leg::increasing(road, curve);
-    audit_leg(&leg, vehicle.into(), condition, options, on_run, cancel)
+    let prepared = PreparedVehicle::new(vehicle.into());
+    audit_leg(&leg, &prepared, condition, options, on_run, cancel)
 }
 
 /// [`audit_cell`] on a road driven in either direction; `curve` is one of `road.curves()`.
@@ -242,6 +243,20 @@ pub fn audit_directed_cell<'v>(
     road: &DirectedRoad<'_>,
     curve: &Curve,
     vehicle: impl Into<AuditVehicleRef<'v>>,
+    condition: Condition,
+    options: &AuditOptions,
+    on_run: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Result<CurveResult, AuditError> {
+    let prepared = PreparedVehicle::new(vehicle.into());
+    audit_prepared_cell(road, curve, &prepared, condition, options, on_run, cancel)
+}
+
+/// [`audit_directed_cell`] for a vehicle prepared once for all its cells.
+fn audit_prepared_cell(
+    road: &DirectedRoad<'_>,
+    curve: &Curve,
+    prepared: &PreparedVehicle<'_>,
     condition: Condition,
     options: &AuditOptions,
     on_run: &(dyn Fn() + Sync),
@@ -259,7 +274,7 @@ pub fn audit_directed_cell<'v>(
             surface.end_station_m() - surface.start_station_m(),
         ),
     };
-    audit_leg(&leg, vehicle.into(), condition, options, on_run, cancel)
+    audit_leg(&leg, prepared, condition, options, on_run, cancel)
 }
 
 /// What the limit searches of [`audit_cell`] take for `curve` × `vehicle` × `condition` on
@@ -340,25 +355,43 @@ struct HeldRuns {
     runs: u32,
 }
 
+/// What every cell of one vehicle shares: the vehicle, its held-drive twin and what the
+/// metrics need of it (the tire peak table costs about a third of a run to tabulate, so an
+/// audit builds it once per vehicle, not once per cell).
+struct PreparedVehicle<'v> {
+    vehicle: AuditVehicleRef<'v>,
+    held: AuditVehicle,
+    evaluated: EvaluatedVehicle,
+}
+
+impl<'v> PreparedVehicle<'v> {
+    fn new(vehicle: AuditVehicleRef<'v>) -> Self {
+        Self {
+            vehicle,
+            held: vehicle.with_held_drive(),
+            evaluated: vehicle.evaluated(),
+        }
+    }
+}
+
 fn held_runs(
     leg: &Leg<'_>,
     surface: &dyn Surface,
-    vehicle: AuditVehicleRef<'_>,
+    prepared: &PreparedVehicle<'_>,
     inputs: &LimitInputs,
     options: &AuditOptions,
     on_run: &(dyn Fn() + Sync),
     cancel: &AtomicBool,
 ) -> Result<HeldRuns, AuditError> {
-    let held = vehicle.with_held_drive();
-    let evaluated = vehicle.evaluated();
-    let axles = vehicle.axle_count();
+    let (held, evaluated) = (&prepared.held, &prepared.evaluated);
+    let axles = prepared.vehicle.axle_count();
     let run = |speed_kmh: f64| -> Result<RunEvaluation, AuditError> {
         if cancel.load(Ordering::Relaxed) {
             return Err(AuditError::Cancelled);
         }
         let result = held_speed_run(
             held.as_ref(),
-            &evaluated,
+            evaluated,
             surface,
             leg.curve,
             speed_kmh,
@@ -439,12 +472,13 @@ fn consistency_run(
 /// One cell on one leg (module docs of [`super`]).
 fn audit_leg(
     leg: &Leg<'_>,
-    vehicle: AuditVehicleRef<'_>,
+    prepared: &PreparedVehicle<'_>,
     condition: Condition,
     options: &AuditOptions,
     on_run: &(dyn Fn() + Sync),
     cancel: &AtomicBool,
 ) -> Result<CurveResult, AuditError> {
+    let vehicle = prepared.vehicle;
     let surface = ConditionSurface::for_vehicle(
         leg.surface,
         condition,
@@ -454,7 +488,7 @@ fn audit_leg(
     let curve = leg.curve;
     let approach_kmh = vehicle.approach_speed_kmh(leg.surface, curve.start_station_m);
     let inputs = limit_inputs(leg, vehicle, condition, options, approach_kmh);
-    let held = held_runs(leg, &surface, vehicle, &inputs, options, on_run, cancel)?;
+    let held = held_runs(leg, &surface, prepared, &inputs, options, on_run, cancel)?;
     let speed_drop = consistency_run(leg, &surface, vehicle, options, on_run, cancel)?;
     let rec = held.rec;
     let reference = reference_speed_kmh(curve);
@@ -588,11 +622,16 @@ pub fn run_audit(
             total: total.max(d),
         });
     };
+    let prepared: Vec<PreparedVehicle<'_>> = plan
+        .vehicles
+        .iter()
+        .map(|v| PreparedVehicle::new(v.as_ref()))
+        .collect();
     let one = |&(c, v, k, d): &(usize, usize, usize, usize)| {
-        audit_directed_cell(
+        audit_prepared_cell(
             &directed[d],
             &directed[d].curves()[c],
-            plan.vehicles[v].as_ref(),
+            &prepared[v],
             plan.conditions[k],
             &plan.options,
             &on_run,
