@@ -93,7 +93,7 @@ pub struct AuditOptions {
     pub traces: bool,
     /// How the limit speeds are searched ([`SearchStrategy`]): `staged` (limits that cannot
     /// govern bracketed to 5 km/h, the recommendation as exact as `reference`) or
-    /// `reference` (every limit to `tolerance_kmh`). Default `reference`.
+    /// `reference` (every limit to `tolerance_kmh`). Default `staged`.
     pub search: SearchStrategy,
 }
 

@@ -389,11 +389,12 @@ pub enum SearchStrategy {
     /// governing criterion's lowest fail and the approach speed) are closed to
     /// `tolerance_kmh`, so the recommended speed and its governing limit are as exact as with
     /// [`SearchStrategy::Reference`], and a limit that cannot govern keeps a 5 km/h bracket.
-    /// Opt-in until its saving is measured by `cargo bench --bench audit`.
+    /// Default: `cargo bench --bench audit` measures it against the reference on the road
+    /// samples (README, "Cost of an audit").
+    #[default]
     Staged,
     /// Every limit closed to `tolerance_kmh` on the 0.1 km/h grid: the reference the
-    /// staged search is checked against. Default.
-    #[default]
+    /// staged search is checked against.
     Reference,
 }
 
