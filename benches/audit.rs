@@ -1,7 +1,8 @@
 //! Audit benchmark: the full audit of every curve in `road-samples/` × the built-in classes
 //! (`classes::ids()`, articulated ones are not audited) × `dry`, `wet` × both directions of
-//! travel, with each search strategy side by side in one process (the machine's speed
-//! drifts between sessions, so the ratio is the figure to compare):
+//! travel, with each search strategy side by side in one process, interleaved road by road
+//! (the machine's speed drifts between sessions and within one, so the ratio is the figure
+//! to compare):
 //!
 //! - core-ms per cell: the process's CPU time (user + system, `/proc/self/stat`) of the
 //!   audit on a one-thread rayon pool, so a machine shared with other work does not count
@@ -86,6 +87,7 @@ fn process_cpu_s() -> f64 {
 }
 
 /// One full audit of the samples: reports per road, total runs, cells, wall and CPU seconds.
+#[derive(Default)]
 struct FullAudit {
     reports: Vec<(String, AuditReport)>,
     runs: u64,
@@ -163,17 +165,42 @@ fn differences(reference: &FullAudit, other: &FullAudit) -> Vec<String> {
     out
 }
 
+impl FullAudit {
+    /// Adds `other`'s reports, runs, cells and times to this one's.
+    fn absorb(&mut self, other: FullAudit) {
+        self.reports.extend(other.reports);
+        self.runs += other.runs;
+        self.cells += other.cells;
+        self.secs += other.secs;
+        self.cpu_s += other.cpu_s;
+    }
+}
+
+/// Every strategy's full audit on `threads` threads, interleaved road by road (the order
+/// of the strategies alternating from one road to the next), so a drift of the machine's
+/// speed during the bench weighs on each strategy alike.
+fn interleaved(roads: &[(String, Road)], threads: usize) -> Vec<FullAudit> {
+    let mut out: Vec<FullAudit> = STRATEGIES.iter().map(|_| FullAudit::default()).collect();
+    for (i, road) in roads.iter().enumerate() {
+        for j in 0..STRATEGIES.len() {
+            let k = if i % 2 == 0 { j } else { STRATEGIES.len() - 1 - j };
+            out[k].absorb(full_audit(std::slice::from_ref(road), STRATEGIES[k], threads));
+        }
+    }
+    out
+}
+
 fn side_by_side() {
     let roads = samples();
     let two_threads = !matches!(std::env::var("AUDIT_BENCH_TWO_THREADS").as_deref(), Ok("0"));
-    let mut one: Vec<FullAudit> = Vec::new();
-    for search in STRATEGIES {
-        let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-        let a = full_audit(&roads, search, 1);
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let one = interleaved(&roads, 1);
+    let two = two_threads.then(|| interleaved(&roads, 2));
+    for (k, (search, a)) in STRATEGIES.iter().zip(&one).enumerate() {
         let cells = a.cells.max(1) as f64;
         let core_ms = 1e3 * a.cpu_s / cells;
-        let efficiency = two_threads.then(|| {
-            let b = full_audit(&roads, search, 2);
+        let efficiency = two.as_ref().map(|two| {
+            let b = &two[k];
             format!(
                 "{:.0} % (2-thread wall {:.1} s, CPU {:.2} x the 1-thread CPU)",
                 100.0 * a.cpu_s / (2.0 * b.secs),
@@ -198,7 +225,6 @@ fn side_by_side() {
             efficiency.unwrap_or_else(|| "not measured".into()),
             core_ms * NETWORK_CELLS / 3.6e6,
         );
-        one.push(a);
     }
     if let [reference, staged] = &one[..] {
         println!(
