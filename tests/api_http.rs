@@ -10,7 +10,7 @@ mod vehicles;
 
 use std::time::{Duration, Instant};
 
-use crate::common::{percentile, road_sample, small_audit, spawn_app};
+use crate::common::{percentile, road_sample, small_audit, spawn_app, spawn_app_alone};
 use serde_json::Value;
 
 /// Reads a 200 p99 under this (DESIGN target 50 ms; the assertion leaves room for a loaded CI).
@@ -200,7 +200,7 @@ async fn the_walk_through_posts_a_road_audits_it_and_serves_speeds_and_reports()
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn two_hundred_concurrent_speed_reads_and_twenty_uploads_all_succeed_quickly() {
-    let app = spawn_app().await;
+    let app = spawn_app_alone().await;
     let (road_id, _, _) = post_g31_and_audit(&app).await;
     let path = app.url(&format!(
         "/v1/roads/{road_id}/curves/1/recommended-speeds?vehicle=suv"

@@ -67,6 +67,7 @@ async fn get(client: &reqwest::Client, url: String) -> Value {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_killed_server_finishes_its_running_and_queued_audits_exactly_once_after_restart() {
+    let _machine = crate::common::MACHINE.read().await;
     let dir = tempfile::tempdir().expect("tempdir");
     let db_url = format!("sqlite://{}", dir.path().join("roadaudit.db").display());
     let client = reqwest::Client::new();

@@ -14,6 +14,7 @@ const G31_SUV_DRY_KMH: std::ops::RangeInclusive<f64> = 70.0..=80.0;
 
 #[test]
 fn vehicles_lists_the_builtin_classes_rigid_and_articulated() {
+    let _machine = crate::common::MACHINE.blocking_read();
     let out = Command::new(BIN).arg("vehicles").output().expect("runs");
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
@@ -40,6 +41,7 @@ fn vehicles_lists_the_builtin_classes_rigid_and_articulated() {
 
 #[test]
 fn audit_of_g31_prints_a_json_report_with_the_suv_recommendation_and_a_summary() {
+    let _machine = crate::common::MACHINE.blocking_read();
     let out = Command::new(BIN)
         .args([
             "audit",
@@ -80,6 +82,7 @@ fn audit_of_g31_prints_a_json_report_with_the_suv_recommendation_and_a_summary()
 
 #[test]
 fn audit_accepts_a_vehicle_json_file_and_writes_csv_to_out() {
+    let _machine = crate::common::MACHINE.blocking_read();
     let dir = tempfile::tempdir().expect("tempdir");
     let json = dvres::vehicle::classes::builtin_json("sedan").expect("sedan json");
     let mut params: serde_json::Value = serde_json::from_str(json).expect("json");
@@ -115,6 +118,7 @@ fn audit_accepts_a_vehicle_json_file_and_writes_csv_to_out() {
 
 #[test]
 fn audit_with_an_unknown_vehicle_condition_direction_or_unit_exits_with_2() {
+    let _machine = crate::common::MACHINE.blocking_read();
     for args in [
         ["--vehicles", "tractor"],
         ["--conditions", "muddy"],
@@ -138,6 +142,7 @@ fn audit_with_an_unknown_vehicle_condition_direction_or_unit_exits_with_2() {
 
 #[test]
 fn simulate_writes_the_contract_telemetry_csv() {
+    let _machine = crate::common::MACHINE.blocking_read();
     let dir = tempfile::tempdir().expect("tempdir");
     let out_path = dir.path().join("telemetry.csv");
     let out = Command::new(BIN)
@@ -177,6 +182,7 @@ fn simulate_writes_the_contract_telemetry_csv() {
 
 #[test]
 fn geojson_of_a_georeferenced_landxml_road_has_wgs84_coordinates_at_its_place() {
+    let _machine = crate::common::MACHINE.blocking_read();
     // road-samples/brenner_ramp.xml: UTM 32N (EPSG:32632), south of Bolzano, about
     // 11.344–11.352° E, 46.461–46.468° N.
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/road-samples/brenner_ramp.xml");

@@ -15,6 +15,19 @@ use serde_json::Value;
 /// How long a test waits for an audit to finish before failing.
 pub const AUDIT_TIMEOUT: Duration = Duration::from_secs(120);
 
+/// The machine, shared by the tests of this binary: every test that runs the engine (a
+/// server, the CLI) holds it shared, and a test that measures latency holds it alone, so
+/// another test's audit on the same two cores does not enter its figures.
+pub static MACHINE: tokio::sync::RwLock<()> = tokio::sync::RwLock::const_new(());
+
+/// A hold on [`MACHINE`]: shared, or alone.
+pub enum MachineHold {
+    /// With other tests.
+    Shared(tokio::sync::RwLockReadGuard<'static, ()>),
+    /// Alone.
+    Alone(tokio::sync::RwLockWriteGuard<'static, ()>),
+}
+
 /// A running test server.
 pub struct TestApp {
     /// `http://127.0.0.1:PORT`.
@@ -29,6 +42,7 @@ pub struct TestApp {
     pub db_path: PathBuf,
     shutdown: Option<tokio::sync::oneshot::Sender<()>>,
     _dir: tempfile::TempDir,
+    _machine: MachineHold,
 }
 
 impl TestApp {
@@ -92,6 +106,17 @@ impl TestApp {
 
 /// Starts the service with the real engine; `api_key` as `ROADAUDIT_API_KEY` would set it.
 pub async fn spawn_app_with(config: ApiConfig) -> TestApp {
+    let hold = MachineHold::Shared(MACHINE.read().await);
+    spawn_app_holding(config, hold).await
+}
+
+/// [`spawn_app`] with the machine to itself ([`MACHINE`]) for as long as it runs.
+pub async fn spawn_app_alone() -> TestApp {
+    let hold = MachineHold::Alone(MACHINE.write().await);
+    spawn_app_holding(ApiConfig::default(), hold).await
+}
+
+async fn spawn_app_holding(config: ApiConfig, hold: MachineHold) -> TestApp {
     let dir = tempfile::tempdir().expect("tempdir");
     let db_path = dir.path().join("roadaudit.db");
     let store = Store::connect(&format!("sqlite://{}", db_path.display()))
@@ -114,6 +139,7 @@ pub async fn spawn_app_with(config: ApiConfig) -> TestApp {
         db_path,
         shutdown: Some(tx),
         _dir: dir,
+        _machine: hold,
     }
 }
 
