@@ -183,8 +183,16 @@ fn interleaved(roads: &[(String, Road)], threads: usize) -> Vec<FullAudit> {
     let mut out: Vec<FullAudit> = STRATEGIES.iter().map(|_| FullAudit::default()).collect();
     for (i, road) in roads.iter().enumerate() {
         for j in 0..STRATEGIES.len() {
-            let k = if i % 2 == 0 { j } else { STRATEGIES.len() - 1 - j };
-            out[k].absorb(full_audit(std::slice::from_ref(road), STRATEGIES[k], threads));
+            let k = if i % 2 == 0 {
+                j
+            } else {
+                STRATEGIES.len() - 1 - j
+            };
+            out[k].absorb(full_audit(
+                std::slice::from_ref(road),
+                STRATEGIES[k],
+                threads,
+            ));
         }
     }
     out

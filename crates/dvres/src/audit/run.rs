@@ -356,8 +356,8 @@ struct HeldRuns {
 }
 
 /// What every cell of one vehicle shares: the vehicle, its held-drive twin and what the
-/// metrics need of it (the tire peak table costs about a third of a run to tabulate, so an
-/// audit builds it once per vehicle, not once per cell).
+/// metrics need of it (the tire peak table takes about half the instructions of a sedan's
+/// run to tabulate, so an audit builds it once per vehicle, not once per cell).
 struct PreparedVehicle<'v> {
     vehicle: AuditVehicleRef<'v>,
     held: AuditVehicle,
