@@ -142,29 +142,17 @@ fn demand_scaled_crossing_kmh(
 }
 
 /// The speed, km/h, at which the demand of a run at `v_kmh` (point-mass scaling as in
-/// [`demand_scaled_crossing_kmh`]) meets the AASHTO factor f(V), found by bisection on the
-/// search range (f falls and the demand rises with V); `None` under
-/// [`MIN_SCALING_DEMAND`] or when they do not cross in the range.
+/// [`demand_scaled_crossing_kmh`]) meets the AASHTO factor f(V): that scaling is the point
+/// mass on the radius v₀²/(g·(d₀ + e)), so this is [`point_mass_comfort_speed_kmh`] there;
+/// `None` under [`MIN_SCALING_DEMAND`] or when they do not cross.
 fn comfort_crossing_kmh(inp: &LimitInputs, v_kmh: f64, ev: &RunEvaluation) -> Option<f64> {
     let d0 = ev.friction_demand_mean;
     let e = inp.superelevation;
     if !(d0 >= MIN_SCALING_DEMAND && d0.is_finite() && d0 + e > 0.0) {
         return None;
     }
-    let excess = |v: f64| (v / v_kmh).powi(2) * (d0 + e) - e - aashto_side_friction(v);
-    let (mut lo, mut hi) = (inp.bounds.min_kmh, inp.bounds.max_kmh);
-    if excess(lo) > 0.0 || excess(hi) < 0.0 {
-        return None;
-    }
-    while hi - lo > 0.05 {
-        let mid = 0.5 * (lo + hi);
-        if excess(mid) > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
+    let radius_m = kmh_to_mps(v_kmh).powi(2) / (G_MPS2 * (d0 + e));
+    point_mass_comfort_speed_kmh(radius_m, e)
 }
 
 /// A friction event (module docs): a loaded tire or an axle at its limit, or a loss of
