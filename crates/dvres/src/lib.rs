@@ -14,7 +14,7 @@
 //! | [`vehicle`] | parameters, the multi-axle full-vehicle model, the single-track model, classes |
 //! | [`driver`] | closed-loop steering with preview, longitudinal speed control |
 //! | [`sim`] | the run loop, telemetry at T = 0.01 s, controllers, open-loop inputs |
-//! | [`ode`] | fixed-step integrators (RK4, Heun) of a first-order system |
+//! | [`ode`] | fixed-step integrators (RK4, Heun, ROS2) of a first-order system |
 //! | [`math`] | fast trigonometric series, slip clamps, angle wrap, load transfer ratio |
 //! | [`audit`] | metrics, limit speeds, recommended speed, consistency |
 //! | [`validation`] | the validation cases: closed forms and the seeds' published numbers |

@@ -15,6 +15,13 @@ pub trait System {
     /// Projects the state back onto its manifold after a step (e.g. renormalises a
     /// quaternion). Default: nothing.
     fn normalize(&self, _state: &mut [f64]) {}
+    /// Freezes the model's approximation `J` of the Jacobian ∂f/∂x over its stiff states at
+    /// `state`, where `work` holds the evaluation (the start of the step), for
+    /// [`Self::solve_shifted`]. Only [`IntegratorKind::Ros2`] calls it. Default: `J = 0`.
+    fn freeze_jacobian(&self, _state: &[f64], _work: &mut Self::Work) {}
+    /// Solves `(I − g·J)·z = v` in place for the frozen `J` (`g` = γ·h, s). Default: `z = v`
+    /// (`J = 0`), which makes [`IntegratorKind::Ros2`] Heun's method.
+    fn solve_shifted(&self, _g_s: f64, _v: &mut [f64], _work: &Self::Work) {}
 }
 
 /// Which fixed-step method to use.
@@ -26,7 +33,15 @@ pub enum IntegratorKind {
     Rk4,
     /// Heun's 2nd-order method (2 evaluations per step), for comparisons.
     Heun,
+    /// The linearly implicit two-stage Rosenbrock-W method ROS2 (Verwer, Spee, Blom and
+    /// Hundsdorfer 1999), γ = 1 + 1/√2, 2 evaluations per step: second order whatever the
+    /// Jacobian `J` the model supplies ([`System::freeze_jacobian`]), L-stable on the states
+    /// `J` covers exactly, Heun's method on the states it leaves out.
+    Ros2,
 }
+
+/// ROS2's γ = 1 + 1/√2 (the root that makes it L-stable).
+const ROS2_GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
 
 /// A fixed-step integrator with preallocated stage buffers (no allocation per step).
 #[derive(Debug, Clone)]
@@ -104,6 +119,22 @@ impl Integrator {
                     *x += 0.5 * dt_s * (self.k1[i] + self.k2[i]);
                 }
             }
+            IntegratorKind::Ros2 => {
+                // (I − γhJ)·k1 = f(y); (I − γhJ)·k2 = f(y + h·k1) − 2·k1;
+                // y ← y + h·(3/2·k1 + 1/2·k2).
+                let g = ROS2_GAMMA * dt_s;
+                sys.freeze_jacobian(state, work);
+                sys.solve_shifted(g, &mut self.k1, work);
+                axpy(&mut self.tmp, state, dt_s, &self.k1);
+                sys.derivatives(t_s + dt_s, &self.tmp, &mut self.k2, work);
+                for (k2, k1) in self.k2.iter_mut().zip(&self.k1) {
+                    *k2 -= 2.0 * k1;
+                }
+                sys.solve_shifted(g, &mut self.k2, work);
+                for (i, x) in state.iter_mut().enumerate().take(n) {
+                    *x += dt_s * (1.5 * self.k1[i] + 0.5 * self.k2[i]);
+                }
+            }
         }
         sys.normalize(state);
     }
@@ -134,6 +165,117 @@ mod tests {
     }
 
     const TOL_RK4: f64 = 1e-6;
+    /// ROS2 on the slow state of a stiff pair: relative error against the closed form.
+    const TOL_ROS2_SLOW: f64 = 1e-4;
+    /// ROS2 on the stiff state: it follows its quasi-steady value to within about one step's
+    /// relative change of the slow state that drives it (h·|y₂'/y₂| = 1 % here), the order
+    /// a W-method keeps in the stiff limit.
+    const TOL_ROS2_STIFF: f64 = 0.01;
+    /// Observed order against the nominal one.
+    const TOL_ORDER: f64 = 0.3;
+
+    /// A stiff rate driven by a slow one: y₁' = −λ·y₁ + y₂, y₂' = −y₂. ROS2 solves the stiff
+    /// rate (J = diag(−λ, 0)) or leaves it out (`solve` false: Heun).
+    struct StiffPair {
+        lambda: f64,
+        solve: bool,
+    }
+    impl System for StiffPair {
+        type Work = ();
+        fn derivatives(&self, _t: f64, x: &[f64], dx: &mut [f64], _w: &mut ()) {
+            dx[0] = -self.lambda * x[0] + x[1];
+            dx[1] = -x[1];
+        }
+        fn solve_shifted(&self, g: f64, v: &mut [f64], _w: &()) {
+            if self.solve {
+                v[0] /= 1.0 + g * self.lambda;
+            }
+        }
+    }
+
+    /// The oscillator with a deliberately wrong Jacobian J = −c·I (a W-method keeps its order
+    /// whatever J is).
+    struct WrongJacobian {
+        omega: f64,
+        c: f64,
+    }
+    impl System for WrongJacobian {
+        type Work = ();
+        fn derivatives(&self, _t: f64, x: &[f64], dx: &mut [f64], _w: &mut ()) {
+            dx[0] = x[1];
+            dx[1] = -self.omega * self.omega * x[0];
+        }
+        fn solve_shifted(&self, g: f64, v: &mut [f64], _w: &()) {
+            for z in v.iter_mut() {
+                *z /= 1.0 + g * self.c;
+            }
+        }
+    }
+
+    fn integrate<S: System<Work = ()>>(
+        sys: &S,
+        kind: IntegratorKind,
+        x0: &[f64],
+        dt: f64,
+        t_end: f64,
+    ) -> Vec<f64> {
+        let mut integ = Integrator::new(kind, x0.len());
+        let mut x = x0.to_vec();
+        let n = (t_end / dt).round() as usize;
+        for k in 0..n {
+            integ.step(sys, k as f64 * dt, dt, &mut x, &mut ());
+        }
+        x
+    }
+
+    #[test]
+    fn ros2_is_second_order_with_any_jacobian() {
+        let exact = (2.0_f64).cos();
+        for c in [0.0, 5.0, 50.0] {
+            let sys = WrongJacobian { omega: 2.0, c };
+            let err = |dt: f64| {
+                (integrate(&sys, IntegratorKind::Ros2, &[1.0, 0.0], dt, 1.0)[0] - exact).abs()
+            };
+            let order = (err(0.002) / err(0.001)).log2();
+            assert!(
+                (order - 2.0).abs() < TOL_ORDER,
+                "J = −{c}·I: observed order {order}"
+            );
+        }
+    }
+
+    #[test]
+    fn ros2_steps_a_stiff_rate_far_beyond_the_explicit_bound() {
+        // λ·h = 100: Heun's bound is 2, RK4's 2.78.
+        let (lambda, dt, t_end) = (1.0e4, 0.01, 1.0);
+        let sys = StiffPair {
+            lambda,
+            solve: true,
+        };
+        let x = integrate(&sys, IntegratorKind::Ros2, &[1.0, 1.0], dt, t_end);
+        let slow = (-t_end).exp();
+        let follows = slow / (lambda - 1.0);
+        assert!(
+            (x[1] - slow).abs() < TOL_ROS2_SLOW * slow,
+            "{} vs {slow}",
+            x[1]
+        );
+        assert!(
+            (x[0] - follows).abs() < TOL_ROS2_STIFF * follows,
+            "{} vs {follows}",
+            x[0]
+        );
+        let sys = StiffPair {
+            lambda,
+            solve: false,
+        };
+        let heun = integrate(&sys, IntegratorKind::Ros2, &[1.0, 1.0], dt, 0.1);
+        assert!(
+            heun[0].is_nan() || heun[0].abs() >= 10.0,
+            "without the solve the step is unstable: {}",
+            heun[0]
+        );
+    }
 
     #[test]
     fn rk4_follows_the_harmonic_oscillator_closed_form_and_converges_at_fourth_order() {

@@ -71,6 +71,8 @@ fn table(name: &str, v: &Vehicle, road: &dyn Surface, speed: f64, sw: f64, secs:
         (IntegratorKind::Heun, 0.001),
         (IntegratorKind::Heun, 0.0025),
         (IntegratorKind::Heun, 0.005),
+        (IntegratorKind::Ros2, 0.005),
+        (IntegratorKind::Ros2, 0.01),
     ] {
         let (tel, wall) = corner(v, road, speed, sw, secs, step, kind, true);
         let (f, l) = metrics(&tel, 1.0);
@@ -241,4 +243,29 @@ fn spin_slip_rate_matches_the_closed_form_on_a_linear_tire() {
         ((got - expected) / expected).abs() < 1e-6,
         "{got} rad/s vs {expected} rad/s"
     );
+}
+
+/// ROS2 at 10 ms against RK4 at 1 ms on a smooth-road corner: F_RMS and LTR_max.
+const TOL_ROS2_SMOOTH: f64 = 0.005;
+
+#[test]
+fn ros2_at_the_default_step_corners_like_rk4_at_one_millisecond_on_a_smooth_road() {
+    for (id, speed, sw) in [("suv", 25.0, 40.0), ("truck", 20.0, 60.0)] {
+        let v = classes::builtin(id).expect("class");
+        let road = PlaneSurface::default();
+        let (reference, _) = corner(&v, &road, speed, sw, 4.0, 0.001, IntegratorKind::Rk4, true);
+        let (ros2, _) = corner(&v, &road, speed, sw, 4.0, 0.01, IntegratorKind::Ros2, true);
+        let ((f_ref, l_ref), (f, l)) = (metrics(&reference, 1.0), metrics(&ros2, 1.0));
+        let (df, dl) = ((f / f_ref - 1.0).abs(), (l / l_ref - 1.0).abs());
+        assert!(
+            df < TOL_ROS2_SMOOTH,
+            "{id}: F_RMS off by {:.3} %",
+            df * 100.0
+        );
+        assert!(
+            dl < TOL_ROS2_SMOOTH,
+            "{id}: LTR_max off by {:.3} %",
+            dl * 100.0
+        );
+    }
 }

@@ -18,14 +18,21 @@
 //! with an elevation profile the step is subdivided above 25 m/s
 //! ([`SimOptions::step_reference_speed_mps`]), so that a wheel travels at most 0.25 m per step.
 //!
-//! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms |
-//! |---|---|---|---|---|---|
-//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % |
-//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % |
-//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % |
-//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % |
+//! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms | ROS2 5 ms | ROS2 10 ms |
+//! |---|---|---|---|---|---|---|---|
+//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % | 0.050 % | 0.13 % |
+//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % | 0.65 % | 0.23 % |
+//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % | 1.9 % | 2.2 % |
+//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % | 0.020 % | 0.072 % |
 //!
-//! (largest of the two errors). The smooth-road response is resolved at 10 ms; what needs
+//! (largest of the two errors; the ROS2 columns were measured in a later sitting than the
+//! others, whose figures vary by a few hundredths of a per cent between sittings).
+//! [`IntegratorKind::Ros2`] solves the wheel spin and slip lags linearly implicitly and
+//! costs half of RK4 per simulated second, but it is not the default: in closed-loop
+//! audit runs at 10 ms its LTR_max moves by 1–2 % on halving the step (sedan at 90 km/h
+//! on R 500 m; heavy_duty at 80 km/h on the G31 curve with its class B profile), beyond
+//! DESIGN §5's 0.5 %, and its steady lag error (a W-method's first order in the stiff
+//! limit) shows on the rough road at speed above. The smooth-road response is resolved at 10 ms; what needs
 //! smaller steps is the road profile under a fast wheel: at 50 m/s a 10 ms step covers 0.5 m,
 //! longer than the ISO 8608 band's shortest wavelength (0.35 m), and LTR_max is off by
 //! 1.75 %; at 0.25 m per step (its stages 0.125 m apart) it is within 0.4 %. The stiff modes

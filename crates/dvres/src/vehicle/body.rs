@@ -172,6 +172,30 @@ pub struct FullWork {
     inputs: Vec<TireInput>,
     forces: Vec<TireForces>,
     contacts: Vec<Contact>,
+    /// The stiff tire and wheel-spin rates [`crate::ode::System::freeze_jacobian`] keeps
+    /// for a step.
+    stiff: StiffRates,
+}
+
+/// The Jacobian entries of the stiff states that ROS2 solves for ([`crate::ode`]): per tire
+/// the slip lags and per station the wheel spin, everything else held. With `v = |v_x|`:
+/// ∂q̇/∂q = −v/σα, ∂κ̇/∂κ = −v/σκ, ∂κ̇/∂ω = r_eff/σκ, ∂ω̇/∂κ = −Cκ·r/J and
+/// ∂ω̇/∂ω = −(∂T_brake/∂ω + ∂T_rr/∂ω)/J (equations in `body/equations.rs`).
+#[derive(Debug, Clone, Default)]
+struct StiffRates {
+    /// Per tire: [v/σα (1/s), v/σκ (1/s), r_eff/σκ (1/rad), Cκ·r/J (rad/s²)].
+    tire: Vec<[f64; 4]>,
+    /// Per station: −∂ω̇/∂ω, 1/s.
+    spin_damping: Vec<f64>,
+}
+
+impl StiffRates {
+    fn new(v: &Vehicle) -> Self {
+        StiffRates {
+            tire: vec![[0.0; 4]; v.tires.len()],
+            spin_damping: vec![0.0; v.stations.len()],
+        }
+    }
 }
 
 /// One tire's contact geometry, kept between the tire-model input and the force
@@ -211,6 +235,7 @@ impl FullWork {
             inputs: vec![TireInput::default(); v.tires.len()],
             forces: vec![TireForces::ZERO; v.tires.len()],
             contacts: vec![Contact::default(); v.tires.len()],
+            stiff: StiffRates::new(v),
         }
     }
 }
@@ -231,6 +256,9 @@ pub struct FullModel<'a> {
     /// Lateral relaxation length of each tire, m, at its load of the latest telemetry row
     /// (held like the controls: σα varies slowly with load, and its evaluation is not free).
     sigma_a_m: Vec<f64>,
+    /// Longitudinal slip stiffness of each tire per unit load, ∂Fx/∂κ at κ = 0 and its
+    /// static load divided by that load, 1/unit slip (ROS2's Jacobian, [`StiffRates`]).
+    slip_stiffness_per_n: Vec<f64>,
     /// Whether the tires' aligning moments act on the body (yaw). Default true.
     aligning_moment: bool,
     /// Shortest time constant of the slip lags, s: `step / LAG_STEP_RATIO` (0 until a step is set).
@@ -257,6 +285,11 @@ impl<'a> FullModel<'a> {
                 .tires
                 .iter()
                 .map(|t| v.tire.relaxation_length_m(t.static_fz_n))
+                .collect(),
+            slip_stiffness_per_n: v
+                .tires
+                .iter()
+                .map(|t| v.slip_stiffness_n(t.static_fz_n) / t.static_fz_n.max(1.0))
                 .collect(),
             aligning_moment: true,
             min_lag_s: 0.0,

@@ -715,6 +715,19 @@ impl System for CombinationModel<'_> {
         self.tractor.normalize(x1);
         self.trailer.normalize(x2);
     }
+
+    fn freeze_jacobian(&self, x: &[f64], w: &mut CombinationWork) {
+        let (x1, x2) = x.split_at(self.n_tractor);
+        self.tractor.freeze_jacobian(x1, &mut w.tractor);
+        self.trailer.freeze_jacobian(x2, &mut w.trailer);
+    }
+
+    /// Each unit's own stiff states: the coupling acts through the bodies, not the wheels.
+    fn solve_shifted(&self, g_s: f64, z: &mut [f64], w: &CombinationWork) {
+        let (z1, z2) = z.split_at_mut(self.n_tractor);
+        self.tractor.solve_shifted(g_s, z1, &w.tractor);
+        self.trailer.solve_shifted(g_s, z2, &w.trailer);
+    }
 }
 
 /// Load transfer ratio of one unit's tires in an evaluation (seed 003 eq. 17).

@@ -139,11 +139,28 @@ impl Vehicle {
     /// slope ∂Fx/∂κ at κ = 0 of each tire at its static load on μ 1. The largest over the
     /// stations: a dual-tired driven truck station is the stiffest (≈ 230 rad/s).
     pub fn spin_slip_rate_radps(&self) -> f64 {
+        self.stations
+            .iter()
+            .map(|st| {
+                let tires = &self.tires[st.first_tire..st.first_tire + st.tire_count];
+                let (mut c_r2, mut sigma) = (0.0, f64::INFINITY);
+                for t in tires {
+                    c_r2 += self.slip_stiffness_n(t.static_fz_n) * self.r0_m * self.r0_m;
+                    sigma = sigma.min(t.sigma_x_m);
+                }
+                let j = self.axles[st.axle].wheel_inertia_kgm2;
+                (c_r2 / (j * sigma)).sqrt()
+            })
+            .fold(0.0, f64::max)
+    }
+    /// Longitudinal slip stiffness Cκ = ∂Fx/∂κ of the class tire at κ = 0, α = 0, camber 0,
+    /// μ 1 under the load `fz_n`, N per unit slip (central difference over κ ± 0.002; ≥ 0).
+    pub fn slip_stiffness_n(&self, fz_n: f64) -> f64 {
         const DK: f64 = 0.002;
-        let fx = |fz: f64, kappa: f64| {
+        let fx = |kappa: f64| {
             self.tire
                 .forces_xy(&crate::tire::TireInput {
-                    fz_n: fz,
+                    fz_n,
                     slip_angle_rad: 0.0,
                     slip_ratio: kappa,
                     camber_rad: 0.0,
@@ -152,20 +169,7 @@ impl Vehicle {
                 })
                 .fx_n
         };
-        self.stations
-            .iter()
-            .map(|st| {
-                let tires = &self.tires[st.first_tire..st.first_tire + st.tire_count];
-                let (mut c_r2, mut sigma) = (0.0, f64::INFINITY);
-                for t in tires {
-                    let c = (fx(t.static_fz_n, DK) - fx(t.static_fz_n, -DK)) / (2.0 * DK);
-                    c_r2 += c.max(0.0) * self.r0_m * self.r0_m;
-                    sigma = sigma.min(t.sigma_x_m);
-                }
-                let j = self.axles[st.axle].wheel_inertia_kgm2;
-                (c_r2 / (j * sigma)).sqrt()
-            })
-            .fold(0.0, f64::max)
+        ((fx(DK) - fx(-DK)) / (2.0 * DK)).max(0.0)
     }
     /// Sprung mass, kg.
     pub fn sprung_mass_kg(&self) -> f64 {

@@ -371,6 +371,63 @@ fn write_body_rates(b: &BodyState, vdot: &Vector3<f64>, omdot: &Vector3<f64>, dx
 impl System for FullModel<'_> {
     type Work = FullWork;
 
+    /// The stiff rates (`StiffRates`) at `x`, from the evaluation at `x` that `w` holds.
+    fn freeze_jacobian(&self, x: &[f64], w: &mut FullWork) {
+        let (v, lay) = (self.v, &self.layout);
+        for (s, st) in v.stations.iter().enumerate() {
+            let a = &v.axles[st.axle];
+            let spin = x[lay.spin(s)];
+            // ∂/∂ω of the brake's and the rolling resistance's regularised tanh(ω/ε) moments.
+            let sech2 = |eps: f64| {
+                let th = tanh_mf(spin / eps);
+                (1.0 - th * th) / eps
+            };
+            let mut torque_rate = self.brake_nm[s] * sech2(self.brake_eps_radps[s]);
+            for t in st.first_tire..st.first_tire + st.tire_count {
+                let (input, r_loaded) = (&w.inputs[t], w.contacts[t].r_loaded_m);
+                let speed = input.speed_mps;
+                let sigma_floor = speed * self.min_lag_s;
+                let sigma_a = self.sigma_a_m[t].max(sigma_floor);
+                let sigma_x = v.tires[t].sigma_x_m.max(sigma_floor);
+                // r_eff = r0 − pen/3 where r_loaded = r0 − pen (`contact_pass`).
+                let r_eff = v.r0_m - (v.r0_m - r_loaded) / 3.0;
+                torque_rate += v.rolling_resistance * input.fz_n * r_loaded * sech2(SPIN_EPS_RADPS);
+                w.stiff.tire[t] = [
+                    speed / sigma_a,
+                    speed / sigma_x,
+                    r_eff / sigma_x,
+                    self.slip_stiffness_per_n[t] * input.fz_n * r_loaded / a.wheel_inertia_kgm2,
+                ];
+            }
+            w.stiff.spin_damping[s] = torque_rate / a.wheel_inertia_kgm2;
+        }
+    }
+
+    /// Per station, the wheel spin ω and its tires' slip lags κ and q against the frozen
+    /// stiff rates: each q alone, (1 + g·a)·z_q = v_q; the κ rows (1 + g·b)·z_κ − g·c·z_ω =
+    /// v_κ solved for z_κ and put into the ω row (1 + g·e)·z_ω + g·Σ d·z_κ = v_ω, with
+    /// [a, b, c, d] a tire's `StiffRates` and e its station's spin damping.
+    fn solve_shifted(&self, g: f64, z: &mut [f64], w: &FullWork) {
+        let (lay, rates) = (&self.layout, &w.stiff);
+        for (s, st) in self.v.stations.iter().enumerate() {
+            let tires = st.first_tire..st.first_tire + st.tire_count;
+            let (mut rhs, mut diag) = (z[lay.spin(s)], 1.0 + g * rates.spin_damping[s]);
+            for t in tires.clone() {
+                let [a, b, c, d] = rates.tire[t];
+                z[lay.alpha(t)] /= 1.0 + g * a;
+                let den = 1.0 + g * b;
+                rhs -= g * d * z[lay.kappa(t)] / den;
+                diag += g * g * d * c / den;
+            }
+            let z_spin = rhs / diag;
+            for t in tires {
+                let [_, b, c, _] = rates.tire[t];
+                z[lay.kappa(t)] = (z[lay.kappa(t)] + g * c * z_spin) / (1.0 + g * b);
+            }
+            z[lay.spin(s)] = z_spin;
+        }
+    }
+
     /// One evaluation in named passes (module docs, "Evaluation order").
     fn derivatives(&self, _t_s: f64, x: &[f64], dx: &mut [f64], w: &mut FullWork) {
         let b = BodyState::read(x, &self.gravity_world);
