@@ -34,14 +34,18 @@ pub enum IntegratorKind {
     /// Heun's 2nd-order method (2 evaluations per step), for comparisons.
     Heun,
     /// The linearly implicit two-stage Rosenbrock-W method ROS2 (Verwer, Spee, Blom and
-    /// Hundsdorfer 1999), γ = 1 + 1/√2, 2 evaluations per step: second order whatever the
-    /// Jacobian `J` the model supplies ([`System::freeze_jacobian`]), L-stable on the states
-    /// `J` covers exactly, Heun's method on the states it leaves out.
+    /// Hundsdorfer 1999) with γ = 1 − 1/√2, 2 evaluations per step: second order whatever
+    /// the Jacobian `J` the model supplies ([`System::freeze_jacobian`]), A-stable on the
+    /// states `J` covers exactly, Heun's method on the states it leaves out.
     Ros2,
 }
 
-/// ROS2's γ = 1 + 1/√2 (the root that makes it L-stable).
-const ROS2_GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+/// ROS2's γ = 1 − 1/√2. Both roots of γ² − 2γ + 1/2 = 0 give an A-stable method whose
+/// stability function vanishes at infinity; this one has the smaller error constant on the
+/// solved states (|3γ² − 2γ³ − 1/6| = 0.04 against 1.38 for 1 + 1/√2), which shows as the
+/// wheel-hop amplitude the full model keeps at 10 ms. Verwer's 1 + 1/√2 keeps solutions
+/// positive, which a vehicle does not need.
+const ROS2_GAMMA: f64 = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
 
 /// A fixed-step integrator with preallocated stage buffers (no allocation per step).
 #[derive(Debug, Clone)]

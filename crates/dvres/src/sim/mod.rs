@@ -20,19 +20,15 @@
 //!
 //! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms | ROS2 5 ms | ROS2 10 ms |
 //! |---|---|---|---|---|---|---|---|
-//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % | 0.050 % | 0.13 % |
-//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % | 0.65 % | 0.23 % |
-//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % | 1.9 % | 2.2 % |
-//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % | 0.020 % | 0.072 % |
+//! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % | 0.0042 % | 0.017 % |
+//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % | 0.24 % | 0.87 % |
+//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % | 0.41 % | 1.3 % |
+//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % | 0.0066 % | 0.10 % |
 //!
-//! (largest of the two errors; the ROS2 columns were measured in a later sitting than the
-//! others, whose figures vary by a few hundredths of a per cent between sittings).
-//! [`IntegratorKind::Ros2`] solves the wheel spin and slip lags linearly implicitly and
-//! costs half of RK4 per simulated second, but it is not the default: in closed-loop
-//! audit runs at 10 ms its LTR_max moves by 1–2 % on halving the step (sedan at 90 km/h
-//! on R 500 m; heavy_duty at 80 km/h on the G31 curve with its class B profile), beyond
-//! DESIGN §5's 0.5 %, and its steady lag error (a W-method's first order in the stiff
-//! limit) shows on the rough road at speed above. The smooth-road response is resolved at 10 ms; what needs
+//! (largest of the two errors; the ROS2 columns come from a later sitting than the others,
+//! whose figures vary by a few hundredths of a per cent between sittings.)
+//!
+//! The smooth-road response is resolved at 10 ms; what needs
 //! smaller steps is the road profile under a fast wheel: at 50 m/s a 10 ms step covers 0.5 m,
 //! longer than the ISO 8608 band's shortest wavelength (0.35 m), and LTR_max is off by
 //! 1.75 %; at 0.25 m per step (its stages 0.125 m apart) it is within 0.4 %. The stiff modes
@@ -40,8 +36,19 @@
 //! rate-limited brake regularisation, and slip lags whose time constant is floored at half
 //! the step (`vehicle::body::LAG_STEP_RATIO`), since a lightly loaded tire's lag |v|/σ
 //! would otherwise leave RK4's stability bound |λ·dt| < 2.78 above ≈ 20 m/s. The largest
-//! remaining eigenvalues are the wheel-hop modes (≈ 70 rad/s car, ≈ 150 rad/s heavy); a hard
-//! stop through lock-up runs stably at 10 ms (`tests/sim_run.rs`).
+//! remaining eigenvalues are the wheel-hop modes (√((k_spring + k_bar + Σk_tire)/m_unsprung):
+//! 62–78 rad/s for the cars, 51–66 rad/s for bus, truck and heavy_duty); a hard stop through
+//! lock-up runs stably at 10 ms (`tests/sim_run.rs`).
+//!
+//! [`IntegratorKind::Ros2`] solves each wheel's spin, slip lags and hop linearly implicitly
+//! and takes about 0.6 of RK4's time per simulated second; the audit offers it as a
+//! screening option (`AuditOptions::integrator`), not as the default. Over the audit's
+//! held-speed runs through the road-samples' curves (170 cases: the first three curves of
+//! each file × the five classes × a_y 2 and 3.5 m/s², class B roughness on most), halving
+//! the 10 ms step moves LTR_max by up to 2.5 % for the cars, 0.55 % for the bus and at most
+//! 0.31 % for the truck and heavy_duty classes (28 of the 170 cases above DESIGN §5's 0.5 %:
+//! 27 sedan or suv, 1 bus); RK4 moves it by up to 0.77 % (2 cases, the sedan on brenner_ramp curve 1).
+//! F_RMS moves by at most 0.2 % under either.
 
 pub mod control;
 pub mod open_loop;

@@ -180,13 +180,17 @@ pub struct FullWork {
 /// The Jacobian entries of the stiff states that ROS2 solves for ([`crate::ode`]): per tire
 /// the slip lags and per station the wheel spin, everything else held. With `v = |v_x|`:
 /// ∂q̇/∂q = −v/σα, ∂κ̇/∂κ = −v/σκ, ∂κ̇/∂ω = r_eff/σκ, ∂ω̇/∂κ = −Cκ·r/J and
-/// ∂ω̇/∂ω = −(∂T_brake/∂ω + ∂T_rr/∂ω)/J (equations in `body/equations.rs`).
+/// ∂ω̇/∂ω = −(∂T_brake/∂ω + ∂T_rr/∂ω)/J (equations in `body/equations.rs`); and per
+/// station the wheel hop.
 #[derive(Debug, Clone, Default)]
 struct StiffRates {
     /// Per tire: [v/σα (1/s), v/σκ (1/s), r_eff/σκ (1/rad), Cκ·r/J (rad/s²)].
     tire: Vec<[f64; 4]>,
     /// Per station: −∂ω̇/∂ω, 1/s.
     spin_damping: Vec<f64>,
+    /// Per station, the wheel hop of the unsprung mass m_u with the body held:
+    /// [(k_s + k_arb + Σk_t)/m_u (1/s²), (c_s + Σc_t)/m_u (1/s)], tires in contact only.
+    hop: Vec<[f64; 2]>,
 }
 
 impl StiffRates {
@@ -194,6 +198,7 @@ impl StiffRates {
         StiffRates {
             tire: vec![[0.0; 4]; v.tires.len()],
             spin_damping: vec![0.0; v.stations.len()],
+            hop: vec![[0.0; 2]; v.stations.len()],
         }
     }
 }

@@ -400,13 +400,26 @@ impl System for FullModel<'_> {
                 ];
             }
             w.stiff.spin_damping[s] = torque_rate / a.wheel_inertia_kgm2;
+            // The wheel hop against the held body: spring, bar and the tires in contact.
+            let mut hop = [a.spring_npm + a.arb_npm, a.damper_nspm];
+            for t in st.first_tire..st.first_tire + st.tire_count {
+                if w.inputs[t].fz_n > 0.0 {
+                    hop[0] += v.kt_npm;
+                    hop[1] += v.ct_nspm;
+                }
+            }
+            w.stiff.hop[s] = [
+                hop[0] / a.unsprung_station_kg,
+                hop[1] / a.unsprung_station_kg,
+            ];
         }
     }
 
     /// Per station, the wheel spin ω and its tires' slip lags κ and q against the frozen
     /// stiff rates: each q alone, (1 + g·a)·z_q = v_q; the κ rows (1 + g·b)·z_κ − g·c·z_ω =
     /// v_κ solved for z_κ and put into the ω row (1 + g·e)·z_ω + g·Σ d·z_κ = v_ω, with
-    /// [a, b, c, d] a tire's `StiffRates` and e its station's spin damping.
+    /// [a, b, c, d] a tire's `StiffRates` and e its station's spin damping; then the
+    /// station's wheel hop, a 2 × 2 block.
     fn solve_shifted(&self, g: f64, z: &mut [f64], w: &FullWork) {
         let (lay, rates) = (&self.layout, &w.stiff);
         for (s, st) in self.v.stations.iter().enumerate() {
@@ -425,6 +438,12 @@ impl System for FullModel<'_> {
                 z[lay.kappa(t)] = (z[lay.kappa(t)] + g * c * z_spin) / (1.0 + g * b);
             }
             z[lay.spin(s)] = z_spin;
+            // Wheel hop: z_z − g·z_v = v_z and g·k·z_z + (1 + g·c)·z_v = v_v.
+            let [k, c] = rates.hop[s];
+            let (vz, vv) = (z[lay.bump(s)], z[lay.bump_rate(s)]);
+            let z_rate = (vv - g * k * vz) / (1.0 + g * c + g * g * k);
+            z[lay.bump(s)] = vz + g * z_rate;
+            z[lay.bump_rate(s)] = z_rate;
         }
     }
 
@@ -453,6 +472,70 @@ impl System for FullModel<'_> {
             for e in &mut x[q] {
                 *e /= n;
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::PlaneSurface;
+    use crate::vehicle::classes;
+
+    /// Residual of the block solve against (I − g·J)·z = v, relative to |v|.
+    const TOL_SOLVE_REL: f64 = 1e-12;
+
+    #[test]
+    fn the_stiff_block_solve_inverts_i_minus_g_j() {
+        let road = PlaneSurface::default();
+        for id in ["sedan", "heavy_duty"] {
+            let v = classes::builtin(id).expect("class");
+            let mut model = FullModel::new(&v, &road);
+            model.set_step_s(0.01);
+            model.set_controls(0.1, 300.0, 200.0, 20.0);
+            let x = model.initial_state(10.0, 0.0, 20.0);
+            let mut w = FullWork::new(&v, 10.0);
+            let mut dx = vec![0.0; x.len()];
+            model.derivatives(0.0, &x, &mut dx, &mut w);
+            model.freeze_jacobian(&x, &mut w);
+            let rhs: Vec<f64> = (0..x.len())
+                .map(|i| ((i * 7919) % 13) as f64 - 6.0)
+                .collect();
+            let g = 0.003;
+            let mut z = rhs.clone();
+            model.solve_shifted(g, &mut z, &w);
+            // (I − g·J)·z from the frozen rates, row by row.
+            let (lay, r) = (&model.layout, &w.stiff);
+            let mut back = z.clone();
+            for (s, st) in v.stations.iter().enumerate() {
+                let mut spin_row = z[lay.spin(s)] * (1.0 + g * r.spin_damping[s]);
+                for t in st.first_tire..st.first_tire + st.tire_count {
+                    let [a, b, c, d] = r.tire[t];
+                    back[lay.alpha(t)] = z[lay.alpha(t)] * (1.0 + g * a);
+                    back[lay.kappa(t)] = z[lay.kappa(t)] * (1.0 + g * b) - g * c * z[lay.spin(s)];
+                    spin_row += g * d * z[lay.kappa(t)];
+                }
+                back[lay.spin(s)] = spin_row;
+                let [k, c] = r.hop[s];
+                back[lay.bump(s)] = z[lay.bump(s)] - g * z[lay.bump_rate(s)];
+                back[lay.bump_rate(s)] =
+                    z[lay.bump_rate(s)] + g * (k * z[lay.bump(s)] + c * z[lay.bump_rate(s)]);
+            }
+            let norm = rhs.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let err = back
+                .iter()
+                .zip(&rhs)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!(err < TOL_SOLVE_REL * norm, "{id}: residual {err}");
+            // The rates are those of a loaded, rolling vehicle.
+            assert!(
+                r.tire.iter().all(|t| t.iter().all(|&e| e > 0.0)),
+                "{id}: {:?}",
+                r.tire
+            );
+            assert!(r.hop.iter().all(|h| h[0] > 0.0 && h[1] > 0.0));
         }
     }
 }
