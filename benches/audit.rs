@@ -1,8 +1,9 @@
 //! Audit benchmark: the full audit of every curve in `road-samples/` × the built-in classes
 //! (`classes::ids()`, articulated ones are not audited) × `dry`, `wet` × both directions of
-//! travel, with each search strategy side by side in one process, interleaved road by road
+//! travel, with each configuration side by side in one process, interleaved road by road
 //! (the machine's speed drifts between sessions and within one, so the ratio is the figure
-//! to compare):
+//! to compare). The configurations: the default (`staged` search, RK4), the `reference`
+//! search, and the default search with the `ros2` integrator:
 //!
 //! - core-ms per cell: the process's CPU time (user + system, `/proc/self/stat`) of the
 //!   audit on a one-thread rayon pool, so a machine shared with other work does not count
@@ -11,10 +12,10 @@
 //! - 2-core efficiency: one-thread CPU time / (2 × wall time on a two-thread pool), and the
 //!   CPU time the two-thread pool spent over the one-thread one (the load average is
 //!   printed: on a busy machine the wall time, not the audit, loses the efficiency);
-//! - the cells whose recommended speed or governing criterion differs between strategies;
+//! - the cells whose recommended speed or governing criterion differs from the default's;
 //! - the projection to 10⁵ curves × 5 classes × 2 conditions × 2 directions, core-hours.
 //!
-//! Then a criterion benchmark of one audit cell (G31 × `suv` × `dry`) per strategy.
+//! Then a criterion benchmark of one audit cell (G31 × `suv` × `dry`) per configuration.
 //!
 //! `cargo bench --bench audit` (env `AUDIT_BENCH_TWO_THREADS=0` skips the two-thread runs).
 
@@ -23,8 +24,8 @@ use std::time::Instant;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dvres::audit::{
-    audit_cell, run_audit, AuditOptions, AuditPlan, AuditReport, Condition, Progress,
-    SearchStrategy,
+    audit_cell, run_audit, AuditIntegrator, AuditOptions, AuditPlan, AuditReport, Condition,
+    Progress, SearchStrategy,
 };
 use dvres::road::{import, Road};
 use dvres::vehicle::classes;
@@ -32,8 +33,36 @@ use dvres::vehicle::classes;
 /// Cells of the network the projection is for: 10⁵ curves × 5 classes × 2 conditions × 2
 /// directions.
 const NETWORK_CELLS: f64 = 1e5 * 5.0 * 2.0 * 2.0;
-/// The strategies compared, the reference first.
-const STRATEGIES: [SearchStrategy; 2] = [SearchStrategy::Reference, SearchStrategy::Staged];
+/// A configuration of the audit: its name and options.
+struct Config {
+    name: &'static str,
+    options: AuditOptions,
+}
+
+/// The configurations compared, the default first.
+fn configs() -> [Config; 3] {
+    let default = AuditOptions::default();
+    [
+        Config {
+            name: "default (staged, rk4)",
+            options: default,
+        },
+        Config {
+            name: "reference search",
+            options: AuditOptions {
+                search: SearchStrategy::Reference,
+                ..default
+            },
+        },
+        Config {
+            name: "ros2 integrator",
+            options: AuditOptions {
+                integrator: AuditIntegrator::Ros2,
+                ..default
+            },
+        },
+    ]
+}
 
 fn samples() -> Vec<(String, Road)> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/road-samples");
@@ -51,7 +80,7 @@ fn samples() -> Vec<(String, Road)> {
         .collect()
 }
 
-fn plan(search: SearchStrategy) -> AuditPlan {
+fn plan(options: AuditOptions) -> AuditPlan {
     AuditPlan {
         directions: dvres::road::TravelDirection::both(),
         vehicles: classes::ids()
@@ -60,10 +89,7 @@ fn plan(search: SearchStrategy) -> AuditPlan {
             .map(Into::into)
             .collect(),
         conditions: vec![Condition::Dry, Condition::Wet],
-        options: AuditOptions {
-            search,
-            ..AuditOptions::default()
-        },
+        options,
     }
 }
 
@@ -96,12 +122,12 @@ struct FullAudit {
     cpu_s: f64,
 }
 
-fn full_audit(roads: &[(String, Road)], search: SearchStrategy, threads: usize) -> FullAudit {
+fn full_audit(roads: &[(String, Road)], options: AuditOptions, threads: usize) -> FullAudit {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("a rayon pool");
-    let plan = plan(search);
+    let plan = plan(options);
     let (t0, cpu0) = (Instant::now(), process_cpu_s());
     let mut out = FullAudit {
         reports: Vec::new(),
@@ -136,7 +162,7 @@ fn full_audit(roads: &[(String, Road)], search: SearchStrategy, threads: usize) 
     out
 }
 
-/// Cells whose recommendation or governing criterion differs from the reference's.
+/// Cells whose recommendation or governing criterion differs from the default's.
 fn differences(reference: &FullAudit, other: &FullAudit) -> Vec<String> {
     let mut out = Vec::new();
     for ((name, a), (_, b)) in reference.reports.iter().zip(&other.reports) {
@@ -176,21 +202,17 @@ impl FullAudit {
     }
 }
 
-/// Every strategy's full audit on `threads` threads, interleaved road by road (the order
-/// of the strategies alternating from one road to the next), so a drift of the machine's
-/// speed during the bench weighs on each strategy alike.
-fn interleaved(roads: &[(String, Road)], threads: usize) -> Vec<FullAudit> {
-    let mut out: Vec<FullAudit> = STRATEGIES.iter().map(|_| FullAudit::default()).collect();
+/// Every configuration's full audit on `threads` threads, interleaved road by road (the
+/// order of the configurations alternating from one road to the next), so a drift of the
+/// machine's speed during the bench weighs on each alike.
+fn interleaved(roads: &[(String, Road)], configs: &[Config], threads: usize) -> Vec<FullAudit> {
+    let mut out: Vec<FullAudit> = configs.iter().map(|_| FullAudit::default()).collect();
     for (i, road) in roads.iter().enumerate() {
-        for j in 0..STRATEGIES.len() {
-            let k = if i % 2 == 0 {
-                j
-            } else {
-                STRATEGIES.len() - 1 - j
-            };
+        for j in 0..configs.len() {
+            let k = if i % 2 == 0 { j } else { configs.len() - 1 - j };
             out[k].absorb(full_audit(
                 std::slice::from_ref(road),
-                STRATEGIES[k],
+                configs[k].options,
                 threads,
             ));
         }
@@ -200,11 +222,12 @@ fn interleaved(roads: &[(String, Road)], threads: usize) -> Vec<FullAudit> {
 
 fn side_by_side() {
     let roads = samples();
+    let configs = configs();
     let two_threads = !matches!(std::env::var("AUDIT_BENCH_TWO_THREADS").as_deref(), Ok("0"));
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-    let one = interleaved(&roads, 1);
-    let two = two_threads.then(|| interleaved(&roads, 2));
-    for (k, (search, a)) in STRATEGIES.iter().zip(&one).enumerate() {
+    let one = interleaved(&roads, &configs, 1);
+    let two = two_threads.then(|| interleaved(&roads, &configs, 2));
+    for (k, (config, a)) in configs.iter().zip(&one).enumerate() {
         let cells = a.cells.max(1) as f64;
         let core_ms = 1e3 * a.cpu_s / cells;
         let efficiency = two.as_ref().map(|two| {
@@ -217,9 +240,10 @@ fn side_by_side() {
             )
         });
         println!(
-            "{search:?}: {} cells, {} runs, 1 thread {:.1} s CPU ({:.1} s wall, load {}): \
+            "{}: {} cells, {} runs, 1 thread {:.1} s CPU ({:.1} s wall, load {}): \
              {core_ms:.1} core-ms/cell, {:.2} runs/cell, {:.2} ms/run; 2-core efficiency {}; \
              10^5 curves x 5 x 2 x 2: {:.1} core-hours",
+            config.name,
             a.cells,
             a.runs,
             a.cpu_s,
@@ -234,15 +258,18 @@ fn side_by_side() {
             core_ms * NETWORK_CELLS / 3.6e6,
         );
     }
-    if let [reference, staged] = &one[..] {
+    let (default, others) = one.split_first().expect("configurations");
+    for (config, other) in configs[1..].iter().zip(others) {
         println!(
-            "ratio reference / staged: {:.2} x core time, {:.2} x runs",
-            reference.cpu_s / staged.cpu_s.max(1e-9),
-            reference.runs as f64 / staged.runs.max(1) as f64
+            "ratio {} / {}: {:.2} x core time, {:.2} x runs",
+            config.name,
+            configs[0].name,
+            other.cpu_s / default.cpu_s.max(1e-9),
+            other.runs as f64 / default.runs.max(1) as f64
         );
-        let diff = differences(reference, staged);
+        let diff = differences(default, other);
         println!(
-            "cells whose recommendation or governing criterion differs: {}",
+            "cells whose recommendation or governing criterion differs from the default: {}",
             diff.len()
         );
         for d in diff {
@@ -260,12 +287,10 @@ fn bench_cell(c: &mut Criterion) {
     let curve = road.curves()[0].clone();
     let mut group = c.benchmark_group("audit");
     group.sample_size(10);
-    for search in STRATEGIES {
-        let options = AuditOptions {
-            search,
-            ..AuditOptions::default()
-        };
-        group.bench_function(format!("g31_suv_dry_cell_{search:?}"), |b| {
+    for config in configs() {
+        let options = config.options;
+        let name = config.name.split_whitespace().next().unwrap_or("config");
+        group.bench_function(format!("g31_suv_dry_cell_{name}"), |b| {
             b.iter(|| {
                 audit_cell(
                     &road,

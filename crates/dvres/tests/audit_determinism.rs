@@ -5,7 +5,9 @@
 #![cfg(feature = "parallel")]
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use dvres::audit::{run_audit, AuditError, AuditOptions, AuditPlan, Condition, Progress};
+use dvres::audit::{
+    run_audit, AuditError, AuditIntegrator, AuditOptions, AuditPlan, Condition, Progress,
+};
 use dvres::road::{import, Road, TravelDirection};
 use dvres::vehicle::classes;
 
@@ -81,4 +83,42 @@ fn a_set_cancel_flag_stops_the_audit_with_cancelled() {
         "{} runs",
         runs.load(Ordering::Relaxed)
     );
+}
+
+/// ROS2 against RK4: recommended speeds within one speed step, the truck on both curves.
+#[test]
+fn a_ros2_audit_recommends_within_one_step_of_rk4_and_says_so() {
+    let road = two_curves();
+    let audit = |integrator| {
+        let plan = AuditPlan {
+            directions: vec![TravelDirection::Increasing],
+            vehicles: vec![classes::builtin("truck").expect("truck").into()],
+            conditions: vec![Condition::Dry],
+            options: AuditOptions {
+                integrator,
+                ..AuditOptions::default()
+            },
+        };
+        run_audit(&road, &plan, &|_| {}, &AtomicBool::new(false)).expect("audit")
+    };
+    let rk4 = audit(AuditIntegrator::Rk4);
+    let ros2 = audit(AuditIntegrator::Ros2);
+    let step = AuditOptions::default().speed_step_kmh;
+    for (a, b) in rk4.curves.iter().zip(&ros2.curves) {
+        for (x, y) in a.results.iter().zip(&b.results) {
+            let (va, vb) = (x.recommended_speed_kmh, y.recommended_speed_kmh);
+            assert!(
+                (va - vb).abs() <= step,
+                "curve {}: rk4 {va} km/h, ros2 {vb} km/h",
+                a.curve.curve_no
+            );
+        }
+    }
+    let names_ros2 =
+        |r: &dvres::audit::AuditReport| r.assumptions.notes.iter().any(|n| n.contains("ROS2"));
+    assert!(
+        names_ros2(&ros2),
+        "the ROS2 audit's assumptions do not say so"
+    );
+    assert!(!names_ros2(&rk4), "the RK4 audit's assumptions name ROS2");
 }

@@ -45,7 +45,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::driver::{DriverClass, DriverError};
 use crate::road::{RoadError, TravelDirection};
-use crate::sim::{ModelKind, SimError};
+use crate::sim::{IntegratorKind, ModelKind, SimError};
 
 /// Options of an audit; every number of the report depends on them (echoed in `assumptions`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -95,6 +95,32 @@ pub struct AuditOptions {
     /// govern bracketed to 5 km/h, the recommendation as exact as `reference`) or
     /// `reference` (every limit to `tolerance_kmh`). Default `staged`.
     pub search: SearchStrategy,
+    /// How every closed-loop run of the audit is integrated ([`AuditIntegrator`]). Default
+    /// `rk4`.
+    pub integrator: AuditIntegrator,
+}
+
+/// The integrator of an audit's runs, both at the 10 ms step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AuditIntegrator {
+    /// Classic RK4, 4 model evaluations per step ([`crate::sim`] has its accuracy table).
+    #[default]
+    Rk4,
+    /// ROS2 ([`IntegratorKind::Ros2`]): 2 evaluations per step, about 0.6 of RK4's time.
+    /// Halving its step moves LTR_max by up to 2.5 % for the cars and 0.55 % for the bus
+    /// (DESIGN §5 asks < 0.5 %), by at most 0.31 % for the truck and heavy_duty classes,
+    /// over the road-samples' curves ([`crate::sim`]); a screening option, not the default.
+    Ros2,
+}
+
+impl From<AuditIntegrator> for IntegratorKind {
+    fn from(i: AuditIntegrator) -> Self {
+        match i {
+            AuditIntegrator::Rk4 => IntegratorKind::Rk4,
+            AuditIntegrator::Ros2 => IntegratorKind::Ros2,
+        }
+    }
 }
 
 impl Default for AuditOptions {
@@ -116,6 +142,7 @@ impl Default for AuditOptions {
             friction_percentile: None,
             traces: true,
             search: SearchStrategy::default(),
+            integrator: AuditIntegrator::default(),
         }
     }
 }
@@ -256,5 +283,15 @@ mod tests {
     fn the_default_options_search_by_the_default_strategy() {
         assert_eq!(AuditOptions::default().search, SearchStrategy::Staged);
         assert_eq!(AuditOptions::default().search, SearchStrategy::default());
+    }
+
+    #[test]
+    fn the_integrator_option_takes_rk4_or_ros2_and_defaults_to_rk4() {
+        assert_eq!(AuditOptions::default().integrator, AuditIntegrator::Rk4);
+        let ros2: AuditOptions = serde_json::from_str(r#"{"integrator": "ros2"}"#).expect("ros2");
+        assert_eq!(ros2.integrator, AuditIntegrator::Ros2);
+        // Heun at the audit's 10 ms step is unstable on the wheel spin: not an audit option.
+        let heun = serde_json::from_str::<AuditOptions>(r#"{"integrator": "heun"}"#);
+        assert!(heun.is_err(), "heun accepted");
     }
 }

@@ -16,10 +16,12 @@ use super::report::{
     FrictionAssumptions, Outcome, ResultTraces, RoadInfo, RunMetrics, RunTrace, TireFriction,
 };
 use super::vehicle::{AuditVehicle, AuditVehicleRef};
-use super::{AuditError, AuditOptions, AuditPlan, Condition, ConditionSurface, Progress};
+use super::{
+    AuditError, AuditIntegrator, AuditOptions, AuditPlan, Condition, ConditionSurface, Progress,
+};
 use crate::driver::{ActuatorParams, SpeedMode};
 use crate::road::{Curve, DirectedRoad, Road, Surface, TravelDirection};
-use crate::sim::{self, RunSpec, SimError, Telemetry};
+use crate::sim::{self, RunSpec, SimError, SimOptions, Telemetry};
 use crate::units::{kmh_to_mps, mps_to_kmh, TELEMETRY_PERIOD_S};
 
 /// Upper bound of runs per cell for the progress estimate: 5 criteria × 12 + posted +
@@ -75,7 +77,15 @@ pub fn simulate_curve<'v>(
         source,
     })?;
     let telemetry = vehicle
-        .simulate(road, &mut driver, &spec)
+        .simulate(
+            road,
+            &mut driver,
+            &spec,
+            &SimOptions {
+                integrator: options.integrator.into(),
+                ..SimOptions::default()
+            },
+        )
         .map_err(|source| AuditError::Sim {
             curve_no: curve.curve_no,
             vehicle: vehicle.id().to_string(),
@@ -582,6 +592,15 @@ fn search_note(search: SearchStrategy, tolerance_kmh: f64) -> Option<String> {
     })
 }
 
+/// The assumptions' note on a run integrator other than the default.
+fn integrator_note(integrator: AuditIntegrator) -> Option<String> {
+    (integrator == AuditIntegrator::Ros2).then(|| {
+        "Runs integrated by ROS2 at 10 ms (screening): halving its step moves LTR_max by up \
+         to 2.5 % for cars, against DESIGN §5's 0.5 %."
+            .to_string()
+    })
+}
+
 /// Audits every curve of `road` for the plan (ARCHITECTURE.md). Cells run in parallel with
 /// the `parallel` feature; the report is identical whatever the thread count. `progress` is
 /// called after every run; `cancel` is checked before every run.
@@ -682,6 +701,7 @@ pub fn run_audit(
                 .iter()
                 .flat_map(|d| d.assumptions().iter().cloned())
                 .chain(search_note(o.search, o.tolerance_kmh))
+                .chain(integrator_note(o.integrator))
                 .chain(friction_notes(road, plan))
                 .collect(),
             friction: friction_assumptions(road, plan),

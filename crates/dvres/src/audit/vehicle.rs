@@ -246,18 +246,19 @@ impl<'a> AuditVehicleRef<'a> {
         }
     }
 
-    /// One closed-loop run ([`sim::run`]; a combination's on
-    /// [`sim::run_combination_with`] with the default options).
+    /// One closed-loop run under `opts` ([`sim::run_with`]; a combination's on
+    /// [`sim::run_combination_with`]).
     pub fn simulate(
         self,
         road: &dyn Surface,
         driver: &mut PreviewDriver,
         spec: &RunSpec,
+        opts: &SimOptions,
     ) -> Result<Telemetry, SimError> {
         match self {
-            AuditVehicleRef::Rigid(v) => sim::run(v, road, driver, spec),
+            AuditVehicleRef::Rigid(v) => sim::run_with(v, road, driver, spec, opts),
             AuditVehicleRef::Articulated(c) => {
-                sim::run_combination_with(c, road, driver, spec, &SimOptions::default())
+                sim::run_combination_with(c, road, driver, spec, opts)
             }
         }
     }
