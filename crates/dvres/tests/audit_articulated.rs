@@ -2,11 +2,14 @@
 //! e 0.06 curve its rollover limit lies below the truck's and the bus's and below its own
 //! other vehicle criteria (its loaded van trailer's SRT ≈ 0.35 g); its swept path includes
 //! the trailer's off-tracking inside the curve. On the road-samples G31 curve, in both
-//! directions of travel, its rollover limit lies below the truck's and the bus's too.
+//! directions of travel, its rollover limit lies below the truck's and the bus's too. Under
+//! the ROS2 integrator its R 80 m cell keeps every limit within one speed step of RK4's.
 
 use std::sync::atomic::AtomicBool;
 
-use dvres::audit::{audit_cell, AuditOptions, AuditVehicle, Condition, Criterion, CurveResult};
+use dvres::audit::{
+    audit_cell, AuditIntegrator, AuditOptions, AuditVehicle, Condition, Criterion, CurveResult,
+};
 use dvres::road::{import, Road};
 use dvres::vehicle::{classes, Combination};
 
@@ -177,4 +180,43 @@ fn on_the_g31_road_sample_the_tractor_semitrailer_rolls_over_below_the_truck_and
         }
     }
     assert_eq!(compared, 2, "one curve, two directions");
+}
+
+/// The tractor-semitrailer's cell under ROS2 against RK4: each limit within one speed step.
+#[test]
+fn the_tractor_semitrailer_cell_under_ros2_keeps_its_limits_within_one_step_of_rk4() {
+    let road = curve_r80();
+    let v = AuditVehicle::builtin("tractor_semitrailer").expect("class");
+    let run = |integrator| {
+        let options = AuditOptions {
+            integrator,
+            ..AuditOptions::default()
+        };
+        audit_cell(
+            &road,
+            &road.curves()[0],
+            &v,
+            Condition::Dry,
+            &options,
+            &|| {},
+            &AtomicBool::new(false),
+        )
+        .expect("audit runs")
+    };
+    let rk4 = run(AuditIntegrator::Rk4);
+    let ros2 = run(AuditIntegrator::Ros2);
+    let step = AuditOptions::default().speed_step_kmh;
+    let (a, b) = (&rk4.limits, &ros2.limits);
+    for (name, x, y) in [
+        ("rollover", a.rollover_kmh, b.rollover_kmh),
+        ("side_slip", a.side_slip_kmh, b.side_slip_kmh),
+        ("lane_departure", a.lane_departure_kmh, b.lane_departure_kmh),
+        ("comfort", a.comfort_kmh, b.comfort_kmh),
+    ] {
+        match (x, y) {
+            (Some(x), Some(y)) => assert!((x - y).abs() <= step, "{name}: rk4 {x}, ros2 {y}"),
+            (x, y) => assert_eq!(x, y, "{name}"),
+        }
+    }
+    assert!((rk4.recommended_speed_kmh - ros2.recommended_speed_kmh).abs() <= step);
 }
