@@ -156,15 +156,22 @@ fn axpy(out: &mut [f64], x: &[f64], h: f64, k: &[f64]) {
 mod tests {
     use super::*;
 
-    /// Harmonic oscillator x'' = −ω²x.
+    /// Harmonic oscillator x'' = −ω²x, with the deliberately wrong Jacobian J = −c·I for
+    /// ROS2 (a W-method keeps its order whatever J is; c = 0 is Heun).
     struct Oscillator {
         omega: f64,
+        c: f64,
     }
     impl System for Oscillator {
         type Work = ();
         fn derivatives(&self, _t: f64, x: &[f64], dx: &mut [f64], _w: &mut ()) {
             dx[0] = x[1];
             dx[1] = -self.omega * self.omega * x[0];
+        }
+        fn solve_shifted(&self, g: f64, v: &mut [f64], _w: &()) {
+            for z in v.iter_mut() {
+                *z /= 1.0 + g * self.c;
+            }
         }
     }
 
@@ -197,25 +204,6 @@ mod tests {
         }
     }
 
-    /// The oscillator with a deliberately wrong Jacobian J = −c·I (a W-method keeps its order
-    /// whatever J is).
-    struct WrongJacobian {
-        omega: f64,
-        c: f64,
-    }
-    impl System for WrongJacobian {
-        type Work = ();
-        fn derivatives(&self, _t: f64, x: &[f64], dx: &mut [f64], _w: &mut ()) {
-            dx[0] = x[1];
-            dx[1] = -self.omega * self.omega * x[0];
-        }
-        fn solve_shifted(&self, g: f64, v: &mut [f64], _w: &()) {
-            for z in v.iter_mut() {
-                *z /= 1.0 + g * self.c;
-            }
-        }
-    }
-
     fn integrate<S: System<Work = ()>>(
         sys: &S,
         kind: IntegratorKind,
@@ -236,7 +224,7 @@ mod tests {
     fn ros2_is_second_order_with_any_jacobian() {
         let exact = (2.0_f64).cos();
         for c in [0.0, 5.0, 50.0] {
-            let sys = WrongJacobian { omega: 2.0, c };
+            let sys = Oscillator { omega: 2.0, c };
             let err = |dt: f64| {
                 (integrate(&sys, IntegratorKind::Ros2, &[1.0, 0.0], dt, 1.0)[0] - exact).abs()
             };
@@ -283,20 +271,14 @@ mod tests {
 
     #[test]
     fn rk4_follows_the_harmonic_oscillator_closed_form_and_converges_at_fourth_order() {
-        let sys = Oscillator { omega: 2.0 };
+        let sys = Oscillator { omega: 2.0, c: 0.0 };
         let run = |dt: f64| {
-            let mut integ = Integrator::new(IntegratorKind::Rk4, 2);
-            let mut x = [1.0, 0.0];
-            let n = (1.0 / dt).round() as usize;
-            for k in 0..n {
-                integ.step(&sys, k as f64 * dt, dt, &mut x, &mut ());
-            }
-            (x[0] - (2.0_f64).cos()).abs()
+            (integrate(&sys, IntegratorKind::Rk4, &[1.0, 0.0], dt, 1.0)[0] - (2.0_f64).cos()).abs()
         };
         let e1 = run(0.01);
         let e2 = run(0.005);
         assert!(e1 < TOL_RK4, "error {e1}");
         let order = (e1 / e2).log2();
-        assert!((order - 4.0).abs() < 0.3, "observed order {order}");
+        assert!((order - 4.0).abs() < TOL_ORDER, "observed order {order}");
     }
 }

@@ -71,6 +71,17 @@ impl FullModel<'_> {
         }
     }
 
+    /// Relaxation lengths (σα, σκ) of tire `t` rolling at `speed_mps`, m: its own, floored
+    /// at `speed_mps × min_lag_s` ([`FullModel::set_step_s`]).
+    #[inline]
+    fn lag_lengths_m(&self, t: usize, speed_mps: f64) -> (f64, f64) {
+        let floor = speed_mps * self.min_lag_s;
+        (
+            self.sigma_a_m[t].max(floor),
+            self.v.tires[t].sigma_x_m.max(floor),
+        )
+    }
+
     /// Pass 1, per tire: contact geometry, the slip-lag derivatives and the tire model's
     /// input. Returns the sum of the road normals under the tires (world axes).
     #[inline]
@@ -126,9 +137,7 @@ impl FullModel<'_> {
                 let q_lag = x[lay.alpha(t)];
                 let alpha_lag = atan_mf(q_lag);
                 let kappa_lag = x[lay.kappa(t)];
-                let sigma_floor = vx.abs() * self.min_lag_s;
-                let sigma_a = self.sigma_a_m[t].max(sigma_floor);
-                let sigma_x = ts.sigma_x_m.max(sigma_floor);
+                let (sigma_a, sigma_x) = self.lag_lengths_m(t, vx.abs());
                 dx[lay.alpha(t)] = (-vy - vx.abs() * q_lag) / sigma_a;
                 let r_loaded = (v.r0_m - pen.max(0.0)).max(0.3 * v.r0_m);
                 let r_eff = (v.r0_m - pen.max(0.0) / 3.0).max(0.3 * v.r0_m);
@@ -386,9 +395,7 @@ impl System for FullModel<'_> {
             for t in st.first_tire..st.first_tire + st.tire_count {
                 let (input, r_loaded) = (&w.inputs[t], w.contacts[t].r_loaded_m);
                 let speed = input.speed_mps;
-                let sigma_floor = speed * self.min_lag_s;
-                let sigma_a = self.sigma_a_m[t].max(sigma_floor);
-                let sigma_x = v.tires[t].sigma_x_m.max(sigma_floor);
+                let (sigma_a, sigma_x) = self.lag_lengths_m(t, speed);
                 // r_eff = r0 − pen/3 where r_loaded = r0 − pen (`contact_pass`).
                 let r_eff = v.r0_m - (v.r0_m - r_loaded) / 3.0;
                 torque_rate += v.rolling_resistance * input.fz_n * r_loaded * sech2(SPIN_EPS_RADPS);
