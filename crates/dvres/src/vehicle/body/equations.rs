@@ -491,6 +491,83 @@ mod tests {
 
     /// Residual of the block solve against (I − g·J)·z = v, relative to |v|.
     const TOL_SOLVE_REL: f64 = 1e-12;
+    /// Frozen entries that are the model's own partial derivatives (the lags' rates, the
+    /// spin's r_eff/σκ and its brake and rolling-resistance slope) against central
+    /// differences of `derivatives`, relative.
+    const TOL_EXACT_RATE_REL: f64 = 1e-4;
+    /// Entries the block approximates, relative: Cκ at the static load scaled with load
+    /// against the Magic Formula's own slope (≈ 0.1 % here), and the wheel hop with the body
+    /// held against a body that moves with the suspension force: the bump is measured from
+    /// the body, so its spring and damper act on m_u against the body's share of the
+    /// station, ≈ m_u / (sprung mass per wheel) more (11 % for the sedan's damping).
+    const TOL_APPROX_RATE_REL: f64 = 0.15;
+
+    #[test]
+    fn the_frozen_rates_are_the_partial_derivatives_of_the_model() {
+        let road = PlaneSurface::default();
+        for id in ["sedan", "heavy_duty"] {
+            let v = classes::builtin(id).expect("class");
+            let mut model = FullModel::new(&v, &road);
+            model.set_step_s(0.01);
+            // A light brake at a crawl, so that the brake's tanh has a slope to check.
+            model.set_controls(0.05, 0.0, 50.0, 0.5);
+            let x = model.initial_state(10.0, 0.0, 0.5);
+            let mut w = FullWork::new(&v, 10.0);
+            let mut dx = vec![0.0; x.len()];
+            model.derivatives(0.0, &x, &mut dx, &mut w);
+            model.freeze_jacobian(&x, &mut w);
+            let r = w.stiff.clone();
+            // ∂ẋ_row/∂x_col by central difference.
+            let mut fd = |row: usize, col: usize, h: f64| {
+                let (mut xp, mut xm) = (x.clone(), x.clone());
+                xp[col] += h;
+                xm[col] -= h;
+                let (mut dp, mut dm) = (dx.clone(), dx.clone());
+                model.derivatives(0.0, &xp, &mut dp, &mut w);
+                model.derivatives(0.0, &xm, &mut dm, &mut w);
+                (dp[row] - dm[row]) / (2.0 * h)
+            };
+            let close = |what: &str, fd: f64, frozen: f64, tol: f64| {
+                assert!(
+                    (fd - frozen).abs() <= tol * frozen.abs().max(1e-9),
+                    "{id} {what}: finite difference {fd}, frozen {frozen}"
+                );
+            };
+            let lay = FullLayout {
+                stations: v.stations.len(),
+                tires: v.tires.len(),
+            };
+            for (s, st) in v.stations.iter().enumerate() {
+                let (spin, bump, rate) = (lay.spin(s), lay.bump(s), lay.bump_rate(s));
+                close(
+                    "∂ω̇/∂ω",
+                    fd(spin, spin, 1e-4),
+                    -r.spin_damping[s],
+                    TOL_EXACT_RATE_REL,
+                );
+                close(
+                    "∂ż̇/∂z",
+                    fd(rate, bump, 1e-6),
+                    -r.hop[s][0],
+                    TOL_APPROX_RATE_REL,
+                );
+                close(
+                    "∂ż̇/∂ż",
+                    fd(rate, rate, 1e-5),
+                    -r.hop[s][1],
+                    TOL_APPROX_RATE_REL,
+                );
+                for t in st.first_tire..st.first_tire + st.tire_count {
+                    let [a, b, c, d] = r.tire[t];
+                    let (q, k) = (lay.alpha(t), lay.kappa(t));
+                    close("∂q̇/∂q", fd(q, q, 1e-6), -a, TOL_EXACT_RATE_REL);
+                    close("∂κ̇/∂κ", fd(k, k, 1e-6), -b, TOL_EXACT_RATE_REL);
+                    close("∂κ̇/∂ω", fd(k, spin, 1e-4), c, TOL_EXACT_RATE_REL);
+                    close("∂ω̇/∂κ", fd(spin, k, 1e-6), -d, TOL_APPROX_RATE_REL);
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_stiff_block_solve_inverts_i_minus_g_j() {
