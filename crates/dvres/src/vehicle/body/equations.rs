@@ -487,7 +487,7 @@ impl System for FullModel<'_> {
 mod tests {
     use super::*;
     use crate::road::PlaneSurface;
-    use crate::vehicle::classes;
+    use crate::vehicle::{classes, Vehicle};
 
     /// Residual of the block solve against (I − g·J)·z = v, relative to |v|.
     const TOL_SOLVE_REL: f64 = 1e-12;
@@ -502,20 +502,33 @@ mod tests {
     /// station, ≈ m_u / (sprung mass per wheel) more (11 % for the sedan's damping).
     const TOL_APPROX_RATE_REL: f64 = 0.15;
 
+    /// The model of `v` at 10 ms with `controls` (steering wheel rad, drive and brake N·m),
+    /// rolling at `speed_mps` from station 10 m: its state, the work holding the evaluation
+    /// there with the rates frozen, and the derivative.
+    fn frozen_at<'a>(
+        v: &'a Vehicle,
+        road: &'a PlaneSurface,
+        (steer_rad, drive_nm, brake_nm): (f64, f64, f64),
+        speed_mps: f64,
+    ) -> (FullModel<'a>, Vec<f64>, FullWork, Vec<f64>) {
+        let mut model = FullModel::new(v, road);
+        model.set_step_s(0.01);
+        model.set_controls(steer_rad, drive_nm, brake_nm, speed_mps);
+        let x = model.initial_state(10.0, 0.0, speed_mps);
+        let mut w = FullWork::new(v, 10.0);
+        let mut dx = vec![0.0; x.len()];
+        model.derivatives(0.0, &x, &mut dx, &mut w);
+        model.freeze_jacobian(&x, &mut w);
+        (model, x, w, dx)
+    }
+
     #[test]
     fn the_frozen_rates_are_the_partial_derivatives_of_the_model() {
         let road = PlaneSurface::default();
         for id in ["sedan", "heavy_duty"] {
             let v = classes::builtin(id).expect("class");
-            let mut model = FullModel::new(&v, &road);
-            model.set_step_s(0.01);
             // A light brake at a crawl, so that the brake's tanh has a slope to check.
-            model.set_controls(0.05, 0.0, 50.0, 0.5);
-            let x = model.initial_state(10.0, 0.0, 0.5);
-            let mut w = FullWork::new(&v, 10.0);
-            let mut dx = vec![0.0; x.len()];
-            model.derivatives(0.0, &x, &mut dx, &mut w);
-            model.freeze_jacobian(&x, &mut w);
+            let (model, x, mut w, dx) = frozen_at(&v, &road, (0.05, 0.0, 50.0), 0.5);
             let r = w.stiff.clone();
             // ∂ẋ_row/∂x_col by central difference.
             let mut fd = |row: usize, col: usize, h: f64| {
@@ -574,14 +587,7 @@ mod tests {
         let road = PlaneSurface::default();
         for id in ["sedan", "heavy_duty"] {
             let v = classes::builtin(id).expect("class");
-            let mut model = FullModel::new(&v, &road);
-            model.set_step_s(0.01);
-            model.set_controls(0.1, 300.0, 200.0, 20.0);
-            let x = model.initial_state(10.0, 0.0, 20.0);
-            let mut w = FullWork::new(&v, 10.0);
-            let mut dx = vec![0.0; x.len()];
-            model.derivatives(0.0, &x, &mut dx, &mut w);
-            model.freeze_jacobian(&x, &mut w);
+            let (model, x, w, _) = frozen_at(&v, &road, (0.1, 300.0, 200.0), 20.0);
             let rhs: Vec<f64> = (0..x.len())
                 .map(|i| ((i * 7919) % 13) as f64 - 6.0)
                 .collect();
