@@ -57,6 +57,8 @@ pub struct Road {
     inv_ds_m: f64,
     /// Interleaved `[x, y, cos h, sin h, κ]` per node: one cache line pair per projection step.
     nodes: Vec<[f64; 5]>,
+    /// Interleaved surface channels per node (one cache line): see [`SurfaceNode`].
+    surface_nodes: Vec<SurfaceNode>,
     x: Vec<f64>,
     y: Vec<f64>,
     cos_h: Vec<f64>,
@@ -97,6 +99,39 @@ struct Frame {
     kappa: f64,
     /// dκ/ds, 1/m².
     dkappa: f64,
+}
+
+/// 1/√q for q = c² + s² of a chord between two unit vectors of nearby headings, q ≈ 1: the
+/// binomial series to (1 − q)⁴ where |1 − q| ≤ 10⁻³ (a node step of 0.5 m turns the heading
+/// by ≤ 0.05 rad on a 10 m radius, 1 − q ≤ 6·10⁻⁴; the first omitted term is ≤ 2.5·10⁻¹⁶),
+/// else the library square root.
+#[inline]
+fn inverse_norm(q: f64) -> f64 {
+    let e = 1.0 - q;
+    if e.abs() <= 1e-3 {
+        1.0 + e * (0.5 + e * (3.0 / 8.0 + e * (5.0 / 16.0 + e * (35.0 / 128.0))))
+    } else {
+        1.0 / q.sqrt()
+    }
+}
+
+/// The channels a wheel's surface query interpolates, packed per grid node so that one query
+/// reads two adjacent cache lines instead of seven arrays.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct SurfaceNode {
+    /// Reference-line elevation, m.
+    z_m: f64,
+    /// Grade, rise over run.
+    grade: f64,
+    /// Cross slope, fraction.
+    cross_slope: f64,
+    /// cos and sin of the heading.
+    cos_h: f64,
+    sin_h: f64,
+    /// Peak μ of the left and right wheel paths.
+    friction_left: f64,
+    friction_right: f64,
 }
 
 /// The interpolation each channel of `spec` gets (lane width only when it is a channel).
@@ -188,6 +223,17 @@ impl Road {
         let nodes = (0..n)
             .map(|i| [x[i], y[i], cos_h[i], sin_h[i], kappa[i]])
             .collect();
+        let surface_nodes = (0..n)
+            .map(|i| SurfaceNode {
+                z_m: z[i],
+                grade: grade[i],
+                cross_slope: cross_slope[i],
+                cos_h: cos_h[i],
+                sin_h: sin_h[i],
+                friction_left: friction_left[i],
+                friction_right: friction_right[i],
+            })
+            .collect();
         let (profile, roughness_description) = match &spec.profile {
             ProfileInput::Measured(p) => (
                 Some(TrackProfile::from_measured(p)),
@@ -208,6 +254,7 @@ impl Road {
             ds_m,
             inv_ds_m: 1.0 / ds_m,
             nodes,
+            surface_nodes,
             x,
             y,
             cos_h,
@@ -377,7 +424,7 @@ impl Road {
         (i, u - i as f64)
     }
 
-    #[inline]
+    #[inline(always)]
     fn frame(&self, s_m: f64) -> Frame {
         let n = self.x.len();
         if s_m < self.start_m || s_m > self.end_m {
@@ -411,7 +458,7 @@ impl Road {
         let d11 = 3.0 * t2 - 2.0 * t;
         let tx = d00 * (x0 - x1) + d10 * c0 + d11 * c1;
         let ty = d00 * (y0 - y1) + d10 * s0 + d11 * s1;
-        let inv = 1.0 / (tx * tx + ty * ty).sqrt();
+        let inv = inverse_norm(tx * tx + ty * ty);
         let kappa = k0 + t * (k1 - k0);
         Frame {
             x,
@@ -619,50 +666,74 @@ impl Surface for Road {
 
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
         let (s, d) = self.project(x_m, y_m, station_hint_m);
-        let n = self.x.len();
         let (z, cs, g, c, sn, fl, fr) = if s >= self.start_m && s <= self.end_m {
             let (i, t) = self.locate(s);
+            let (a, b) = (&self.surface_nodes[i], &self.surface_nodes[i + 1]);
+            let lerp = |p: f64, q: f64| p + t * (q - p);
             let u = t * self.ds_m;
-            let dg = self.grade[i + 1] - self.grade[i];
-            let c = Self::lerp(&self.cos_h, i, t);
-            let sn = Self::lerp(&self.sin_h, i, t);
-            let inv = 1.0 / (c * c + sn * sn).sqrt();
+            let c = lerp(a.cos_h, b.cos_h);
+            let sn = lerp(a.sin_h, b.sin_h);
+            let inv = inverse_norm(c * c + sn * sn);
             (
-                self.z[i] + u * (self.grade[i] + 0.5 * t * dg),
-                Self::lerp(&self.cross_slope, i, t),
-                Self::lerp(&self.grade, i, t),
+                a.z_m + u * (a.grade + 0.5 * t * (b.grade - a.grade)),
+                lerp(a.cross_slope, b.cross_slope),
+                lerp(a.grade, b.grade),
                 c * inv,
                 sn * inv,
-                Self::lerp(&self.friction_left, i, t),
-                Self::lerp(&self.friction_right, i, t),
+                lerp(a.friction_left, b.friction_left),
+                lerp(a.friction_right, b.friction_right),
             )
         } else {
-            let i = if s > self.end_m { n - 1 } else { 0 };
+            let a = if s > self.end_m {
+                &self.surface_nodes[self.surface_nodes.len() - 1]
+            } else {
+                &self.surface_nodes[0]
+            };
             (
-                self.z[i],
-                self.cross_slope[i],
+                a.z_m,
+                a.cross_slope,
                 0.0,
-                self.cos_h[i],
-                self.sin_h[i],
-                self.friction_left[i],
-                self.friction_right[i],
+                a.cos_h,
+                a.sin_h,
+                a.friction_left,
+                a.friction_right,
             )
         };
         let left = d >= 0.0;
         let bump = self.profile.as_ref().map_or(0.0, |p| p.height_m(s, left));
         // Surface z(s, d) = z(s) − cs·d: gradient (grade, −cs) in the (tangent, left) frame,
         // so the upward normal is −grade·T + cs·L + up, rotated by the heading.
-        let normal = Vector3::new(-g * c - cs * sn, -g * sn + cs * c, 1.0).normalize();
+        let (nx, ny) = (-g * c - cs * sn, -g * sn + cs * c);
+        let inv_n = 1.0 / (nx * nx + ny * ny + 1.0).sqrt();
         SurfacePoint {
             station_m: s,
             lateral_offset_m: d,
             height_m: z - cs * d + bump,
-            normal_world: normal,
+            normal_world: Vector3::new(nx * inv_n, ny * inv_n, inv_n),
             friction: if left { fl } else { fr },
         }
     }
 
     fn profile_spacing_m(&self) -> Option<f64> {
         self.profile.as_ref().map(TrackProfile::spacing_m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::inverse_norm;
+
+    /// The series is summed to machine precision: within 3 ulp of the library's 1/√q.
+    const TOL_INVERSE_NORM_REL: f64 = 3.0 * f64::EPSILON;
+
+    #[test]
+    fn the_inverse_norm_series_equals_the_library_to_a_few_ulp() {
+        for i in 0..=20_000 {
+            let q = 1.0 - 2e-3 + 4e-3 * i as f64 / 20_000.0;
+            let lib = 1.0 / q.sqrt();
+            let rel = (inverse_norm(q) / lib - 1.0).abs();
+            assert!(rel <= TOL_INVERSE_NORM_REL, "q {q}: relative error {rel:e}");
+        }
+        assert_eq!(inverse_norm(0.5), 1.0 / 0.5f64.sqrt());
     }
 }
