@@ -271,7 +271,7 @@ fn a_sluggish_coach_driver_leads_the_spiral_by_the_lag_its_preview_does_not_cove
         "coach at 100 km/h: max deviation {with:.3} m with the lag lead, {without:.3} m without"
     );
     assert!(
-        with < 0.8 * without && with < TRACKING_TOL_M,
+        with < COACH_LEAD_RATIO * without && with < TRACKING_TOL_M,
         "max deviation {with:.3} m with the lag lead, {without:.3} m without"
     );
     // A car's lag is shorter than its preview's own lead: the negative difference moves its
@@ -321,6 +321,12 @@ const TRACKING_TOL_M: f64 = 0.3;
 /// Largest share of its cut without the lead difference that the car keeps with it on the
 /// hairpin.
 const HAIRPIN_CUT_RATIO: f64 = 0.7;
+/// Largest share of its deviation without the lag lead that the coach keeps with it. The
+/// driver predicts the coach's path 3.5 lags ahead (`lag_preview_multiple`), which covers
+/// part of the lag the lead covers: 0.219 m with the lead, 0.276 m without (with the
+/// prediction over the preview alone, 0.148 m and 0.242 m, but a loop that rings at
+/// 100 km/h on the full models of the bus and truck: `tests/driver_stability.rs`).
+const COACH_LEAD_RATIO: f64 = 0.85;
 /// How much the lead difference may change a car's deviation on a gentle spiral, m.
 const CAR_LEAD_EFFECT_TOL_M: f64 = 0.05;
 /// Steady offset on the arc once settled.

@@ -18,6 +18,7 @@ mod audit_search_sweep;
 mod audit_tracking;
 mod audit_vehicles;
 mod driver_speed;
+mod driver_stability;
 mod driver_tracking;
 mod road_import;
 mod road_iri;

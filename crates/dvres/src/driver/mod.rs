@@ -180,6 +180,12 @@ impl PreviewDriver {
                     "> 0 s",
                 )?;
                 check(
+                    "lag_preview_multiple",
+                    p.lag_preview_multiple,
+                    p.lag_preview_multiple >= 0.0,
+                    "≥ 0",
+                )?;
+                check(
                     "min_preview_m",
                     p.min_preview_m,
                     p.min_preview_m > 0.0,

@@ -4,10 +4,17 @@
 //! # Preview law
 //! A single-point preview of the lane centre at distance L = max(v·T_p, L_min). The driver
 //! predicts where its own path (current course ψ_e + β, current path curvature r/v) will put
-//! it relative to the lane centre at L, using the road's curvature only up to L:
+//! it relative to the lane centre, using the road's curvature only up to L:
 //!
-//! y_p = e + L·sin(ψ_e + β) + L²/2·κ_v − ∫₀ᴸ (L − u)·κ_road(s + u) du
+//! y_p = e + L'·sin(ψ_e + β) + L'²/2·κ_v − (L'/L)²·∫₀ᴸ (L − u)·κ_road(s + u) du
 //!
+//! over its own horizon L' = max(L, v·n_lag·m·v/ΣC): a driver of a vehicle whose path lags
+//! its steering by m·v/ΣC (single-track model) predicts its motion `n_lag` lags ahead, past
+//! the time its steering takes to act, and scales the road's curvature average over L to
+//! the same horizon (on an arc both terms are L'²κ/2). With L' = L (every car up to 160
+//! km/h) this is the plain single-point preview. With it alone the loop of a loaded bus or
+//! truck rings above 90 km/h and that of the 79 t vehicle diverges above 75 km/h on a
+//! straight road ([`PreviewParams::lag_preview_multiple`]). The driver
 //! and asks for the path curvature that cancels `gain` of that error over the preview,
 //! κ_cmd = κ_road(s + v·t_ff) − gain·2/L²·(y_p + ∫e dt / T_i),
 //! with the feed-forward lead t_ff = t_lead + f_lag·(m·v/ΣC − L/(3v)): the vehicle's lateral
@@ -198,6 +205,16 @@ pub struct PreviewParams {
     /// steering vs. path curvature r/v while cornering, s.
     /// Default 0.5; 0 keeps the gradient it was given.
     pub understeer_learning_s: f64,
+    /// Prediction horizon in lateral lags of the vehicle, n_lag: the driver predicts its own
+    /// path over L' = max(L, v·n_lag·m·v/ΣC) (module docs). Default 3.5, which leaves every
+    /// car at L' = L up to 160 km/h (its lag is 0.27 s there) and predicts a loaded bus,
+    /// truck or the 79 t vehicle 1.4 s ahead at 80 km/h and 1.8 s at 100 km/h. Measured on a
+    /// straight level road from a 0.3 m offset at held speed (`tests/driver_stability.rs`):
+    /// with L' = L the 79 t vehicle weaves 1.17 m after 20 s at 80 km/h and rolls over at
+    /// 100 km/h, and the bus and truck ring at ±0.25 m at 100 km/h; with 3.5 lags every class
+    /// is within 0.011 m of the centre after 20 s from 40 to 160 km/h (3 lags: 0.018 m; 2.5:
+    /// the 79 t vehicle still weaves 1.6 m at 80 km/h). 0 disables it.
+    pub lag_preview_multiple: f64,
 }
 
 impl Default for PreviewParams {
@@ -210,6 +227,7 @@ impl Default for PreviewParams {
             feedforward_lead_s: 0.0,
             feedforward_lag_factor: 1.0,
             understeer_learning_s: 0.5,
+            lag_preview_multiple: 3.5,
         }
     }
 }
@@ -290,6 +308,12 @@ const MAX_INTEGRAL_CURVATURE_PER_M: f64 = 0.005;
 /// Samples of the road-curvature preview integral ∫₀ᴸ (L − u)·κ(u) du (Simpson's rule).
 const PREVIEW_SAMPLES: usize = 8;
 
+/// The lateral lag m·v/ΣC of the vehicle's path curvature behind its steering at
+/// `speed_mps` (single-track model, seed 001 §3), s.
+fn lateral_lag_s(speed_mps: f64, vehicle: &DriverVehicle) -> f64 {
+    vehicle.mass_kg * speed_mps / vehicle.cornering_stiffness_total_npr.max(1.0)
+}
+
 /// Course error ψ_e + β of the velocity vector relative to the lane centre, rad.
 fn course_error_rad(obs: &Observation) -> f64 {
     let vx = obs.speed_mps.abs().max(1.0);
@@ -318,10 +342,31 @@ impl PreviewSteering {
         &self.params
     }
 
-    /// Predicted lateral error at the preview point, m (module docs), and the distance L, m.
-    pub fn predicted_error_m(&self, obs: &Observation, road: &dyn Surface) -> (f64, f64) {
+    /// The preview distance L (v·T_p, at least L_min), over which the driver reads the
+    /// road's curvature, and the horizon L' ≥ L over which it predicts its own path
+    /// (`lag_preview_multiple` lateral lags), m, at speed `speed_mps` for `vehicle` (module
+    /// docs).
+    pub fn preview_distances_m(&self, speed_mps: f64, vehicle: &DriverVehicle) -> (f64, f64) {
+        let p = &self.params;
+        let t_horizon_s = p
+            .preview_time_s
+            .max(p.lag_preview_multiple * lateral_lag_s(speed_mps, vehicle));
+        (
+            (speed_mps * p.preview_time_s).max(p.min_preview_m),
+            (speed_mps * t_horizon_s).max(p.min_preview_m),
+        )
+    }
+
+    /// Predicted lateral error y_p, m (module docs), and the distances (L, L'), m
+    /// ([`Self::preview_distances_m`]).
+    pub fn predicted_error_m(
+        &self,
+        obs: &Observation,
+        road: &dyn Surface,
+        vehicle: &DriverVehicle,
+    ) -> (f64, (f64, f64)) {
         let v = obs.speed_mps.abs().max(1.0);
-        let l = (v * self.params.preview_time_s).max(self.params.min_preview_m);
+        let (l, l_fb) = self.preview_distances_m(v, vehicle);
         let kappa_vehicle = obs.yaw_rate_radps / v;
         // Simpson on an even number of intervals of ∫₀ᴸ (L − u) κ(s + u) du.
         let n = PREVIEW_SAMPLES;
@@ -339,10 +384,12 @@ impl PreviewSteering {
             road_term += w * (l - u) * road.centerline(obs.station_m + u).curvature_per_m;
         }
         road_term *= h / 3.0;
-        let y_p =
-            obs.lateral_offset_m + l * course_error_rad(obs).sin() + 0.5 * l * l * kappa_vehicle
-                - road_term;
-        (y_p, l)
+        // The vehicle's own path over L', the road's curvature over L scaled to L'.
+        let y_p = obs.lateral_offset_m
+            + l_fb * course_error_rad(obs).sin()
+            + 0.5 * l_fb * l_fb * kappa_vehicle
+            - (l_fb * l_fb) / (l * l) * road_term;
+        (y_p, (l, l_fb))
     }
 
     /// Commanded road-wheel angle, rad, before the actuator.
@@ -354,7 +401,7 @@ impl PreviewSteering {
         dt_s: f64,
     ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
-        let (y_p, l) = self.predicted_error_m(obs, road);
+        let (y_p, (l, _)) = self.predicted_error_m(obs, road, vehicle);
         // Relative to where the driver wants the CG: the envelope's centring offset.
         let y_p =
             y_p - vehicle.envelope_centring_m(road.centerline(obs.station_m + l).curvature_per_m);
@@ -362,7 +409,7 @@ impl PreviewSteering {
             - vehicle.envelope_centring_m(road.centerline(obs.station_m).curvature_per_m);
         // The vehicle's lag beyond the lead the preview has of itself (L/3 on a spiral),
         // negative when the preview leads by more than the lag.
-        let lag_s = vehicle.mass_kg * v / vehicle.cornering_stiffness_total_npr.max(1.0);
+        let lag_s = lateral_lag_s(v, vehicle);
         let lag_beyond_preview_s = lag_s - l / (3.0 * v);
         let lead_s = self.params.feedforward_lead_s
             + self.params.feedforward_lag_factor * lag_beyond_preview_s;

@@ -1,6 +1,6 @@
 //! Audit assumptions: the friction the tires are given (tire class, measured-channel
-//! conversion, percentile), Lamm's design consistency, the driver's steering delays and the
-//! interpolation each channel actually gets. Each case checks the assumption's arithmetic
+//! conversion, percentile), Lamm's design consistency, the driver's steering delays, the
+//! damping of the driver–vehicle loop and the interpolation each channel actually gets. Each case checks the assumption's arithmetic
 //! against its source and shows what it changes in a closed-loop result.
 
 use super::support::{arc_road, bisect};
@@ -8,10 +8,12 @@ use super::{CaseRow, Group, Tolerance, ValidationOptions, Value};
 use crate::audit::condition::normal_quantile;
 use crate::audit::lamm::{ccr_section_gon_per_km, design_consistency, v85_kmh, CCR_CONSTANT};
 use crate::audit::metrics::EvaluatedVehicle;
-use crate::audit::{audit_cell, evaluate_run, AuditOptions, Condition, ConditionSurface};
+use crate::audit::{
+    audit_cell, evaluate_run, AuditOptions, AuditVehicleRef, Condition, ConditionSurface,
+};
 use crate::driver::{DriverClass, DriverParams, DriverVehicle, PreviewDriver, SpeedMode};
-use crate::road::{import, FrictionMeasure, InterpolationUsed, Surface};
-use crate::sim::{self, RunSpec};
+use crate::road::{import, FrictionMeasure, InterpolationUsed, PlaneSurface, Surface};
+use crate::sim::{self, RunSpec, SimOptions, Termination};
 use crate::tire::burckhardt::BurckhardtSet;
 use crate::units::kmh_to_mps;
 use crate::vehicle::classes;
@@ -43,6 +45,7 @@ pub fn group(_options: ValidationOptions) -> Group {
     rows.extend(tire_class());
     rows.extend(lamm_g31());
     rows.extend(driver_delays());
+    rows.extend(loop_damping());
     Group {
         title: "Audit assumptions".into(),
         method: "Friction by tire class (truck / bus tires reach 0.75 of the passenger-car μ, \
@@ -50,8 +53,10 @@ pub fn group(_options: ValidationOptions) -> Group {
                  device readings converted to peak μ by the ratio peak / value at the \
                  device's slip on Burckhardt's wet asphalt (seed 000), the low \
                  percentile of a condition's μ (seed 002 table 2 spreads), Lamm et al. (1999) \
-                 CCR_S and V85 on the G31 curve, and the steering delays of the limit runs' \
-                 test driver against a human driver class on one curve."
+                 CCR_S and V85 on the G31 curve, the steering delays of the limit runs' \
+                 test driver against a human driver class on one curve, and the damping of \
+                 the driver–vehicle loop of every class: held speed on a straight level \
+                 road from a 0.3 m offset, the largest offset after 20 s."
             .into(),
         quick_note: None,
         rows,
@@ -331,6 +336,87 @@ fn driver_delays() -> Vec<CaseRow> {
             Tolerance::Same,
         ),
     ]
+}
+
+/// Initial offset of the loop-damping runs, m.
+pub const WEAVE_OFFSET0_M: f64 = 0.3;
+/// Time after which their weave is read, s (three to four periods of the path-following
+/// loop at 80–100 km/h).
+pub const WEAVE_SETTLE_S: f64 = 20.0;
+/// Largest offset allowed after [`WEAVE_SETTLE_S`], m: a quarter of the initial offset.
+/// With the driver's prediction over its preview alone (`lag_preview_multiple` 0) the 79 t
+/// vehicle weaves 1.17 m at 80 km/h and rolls over at 100 km/h, the bus 0.30 m and the truck
+/// 0.24 m at 100 km/h; with the default horizon the largest is 0.009 m (the truck at
+/// 60 km/h).
+pub const WEAVE_SETTLED_TOL_M: f64 = 0.25 * WEAVE_OFFSET0_M;
+
+/// The largest |offset| from the lane centre after [`WEAVE_SETTLE_S`] of `vehicle` (held
+/// drive, the audit's limit-run driver) held at `speed_kmh` on a straight, level, smooth road
+/// from [`WEAVE_OFFSET0_M`], m; infinite when the run ends before the road does (rollover,
+/// spin, off the road) or cannot start.
+pub fn straight_road_weave_m(vehicle: AuditVehicleRef<'_>, speed_kmh: f64) -> f64 {
+    let held = vehicle.with_held_drive();
+    let held = held.as_ref();
+    let v = kmh_to_mps(speed_kmh);
+    let Ok(mut driver) = held.driver(SpeedMode::Constant {
+        target_speed_mps: v,
+    }) else {
+        return f64::INFINITY;
+    };
+    let duration_s = WEAVE_SETTLE_S + 10.0;
+    let spec = RunSpec {
+        start_station_m: 0.0,
+        end_station_m: duration_s * v,
+        initial_speed_mps: v,
+        initial_lateral_offset_m: WEAVE_OFFSET0_M,
+        max_time_s: 2.0 * duration_s,
+        ..RunSpec::default()
+    };
+    let road = PlaneSurface::default();
+    match held.simulate(&road, &mut driver, &spec, &SimOptions::default()) {
+        Ok(t) if t.termination == Termination::EndReached => t
+            .t_s
+            .iter()
+            .zip(&t.lateral_offset_m)
+            .filter(|(t, _)| **t > WEAVE_SETTLE_S)
+            .map(|(_, y)| y.abs())
+            .fold(0.0, f64::max),
+        _ => f64::INFINITY,
+    }
+}
+
+/// Speeds of the loop-damping rows, km/h.
+const WEAVE_SPEEDS_KMH: [f64; 2] = [80.0, 100.0];
+
+/// The weave of every built-in class and the tractor-semitrailer at [`WEAVE_SPEEDS_KMH`].
+fn loop_damping() -> Vec<CaseRow> {
+    let source = "a damped loop: the offset decays";
+    let rigid: Vec<_> = classes::ids()
+        .iter()
+        .filter_map(|id| classes::builtin(id))
+        .collect();
+    let combination = classes::builtin_combination("tractor_semitrailer");
+    let vehicles = rigid
+        .iter()
+        .map(AuditVehicleRef::from)
+        .chain(combination.as_ref().map(AuditVehicleRef::from));
+    let mut rows = Vec::new();
+    for vehicle in vehicles {
+        for kmh in WEAVE_SPEEDS_KMH {
+            rows.push(CaseRow::scored(
+                format!(
+                    "{} at {kmh} km/h, straight road from {WEAVE_OFFSET0_M} m: offset after \
+                     {WEAVE_SETTLE_S} s",
+                    vehicle.id()
+                ),
+                source,
+                Value::num(0.0, "m", 3),
+                Value::num(straight_road_weave_m(vehicle, kmh), "m", 3),
+                Tolerance::Absolute(WEAVE_SETTLED_TOL_M),
+            ));
+        }
+    }
+    rows
 }
 
 #[cfg(test)]
