@@ -68,9 +68,14 @@ pub struct AuditOptions {
     pub model: ModelKind,
     /// Driver class of the operating-speed run (consistency). Default normal.
     pub driver_class: DriverClass,
-    /// Shortest approach before the curve, m. Default 100 (measured with the bus at 100 km/h
-    /// on `road-samples/noisy_survey.csv` curve 2: with 100 m its start transient has died
-    /// out by the curve, which it holds within 0.25 m; 50 m leaves a 0.35 m swing).
+    /// Shortest approach before the curve, m. Default 100. A run starts straight-running on
+    /// the reference line, so the approach is both the settling of that start and how much
+    /// of the alignment before the curve the vehicle has driven when it enters. Measured on
+    /// every road-samples curve × class at a_y 2, 3.5 and 5 m/s² (the runs that pass every
+    /// criterion): a 300 m approach instead of 100 m moves F_RMS by up to 1.3 %, the rollover
+    /// LTR by up to 3.5 % and the largest deviation by up to 0.32 m (the suv after the
+    /// preceding reverse curve); 60 m moves them by up to 1.2 %, 2.4 % and 0.10 m, and
+    /// changes 2 of the 110 dry increasing recommendations (by 5 and 10 km/h).
     pub approach_min_m: f64,
     /// Approach length in seconds of driving at the run's speed, s. Default 3.
     pub approach_time_s: f64,
