@@ -45,10 +45,12 @@
 //! screening option (`AuditOptions::integrator`), not as the default. Over the audit's
 //! held-speed runs through the road-samples' curves (170 cases: the first three curves of
 //! each file × the five classes × a_y 2 and 3.5 m/s², class B roughness on most), halving
-//! the 10 ms step moves LTR_max by up to 2.5 % for the cars, 0.55 % for the bus and at most
-//! 0.31 % for the truck and heavy_duty classes (28 of the 170 cases above DESIGN §5's 0.5 %:
-//! 27 sedan or suv, 1 bus); RK4 moves it by up to 0.77 % (2 cases, the sedan on brenner_ramp curve 1).
-//! F_RMS moves by at most 0.2 % under either.
+//! the 10 ms step moves LTR_max by up to 2.5 % for the cars, 3.5 % for the bus (the 0.01 s
+//! peak on `noisy_survey_profile.json` curve 2 at 108 km/h; 0.55 % in the next case),
+//! 0.52 % for the truck and 0.15 % for heavy_duty (30 of the 170 cases above DESIGN §5's
+//! 0.5 %: 27 sedan or suv, 2 bus, 1 truck); RK4 moves it by up to 1.1 % (3 cases: the
+//! truck on `noisy_survey.csv` curve 1 at 88 km/h, the sedan on both brenner_ramp files'
+//! curve 1 at 0.53 and 0.77 %). F_RMS moves by at most 0.2 % under either.
 
 pub mod control;
 pub mod open_loop;
