@@ -224,6 +224,15 @@ impl Surface for ConditionSurface<'_> {
         p.friction *= self.factor;
         p
     }
+    fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
+        self.inner.surface_at_many(queries, out);
+        for p in out.iter_mut() {
+            if let Some(mu) = self.friction {
+                p.friction = mu;
+            }
+            p.friction *= self.factor;
+        }
+    }
     fn profile_spacing_m(&self) -> Option<f64> {
         self.inner.profile_spacing_m()
     }
@@ -275,5 +284,28 @@ mod tests {
         let s = ConditionSurface::for_vehicle(&plane, Condition::Wet, None, 0.75);
         assert!((s.surface_at(0.0, 0.0, 0.0).friction - 0.45).abs() < 1e-12);
         assert!((s.centerline(0.0).friction_right - 0.45).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_batch_of_surface_queries_answers_what_single_queries_do() {
+        let road = crate::road::import(include_bytes!("../../../../road-samples/g31.json"), None)
+            .expect("g31")
+            .road;
+        let queries: Vec<(f64, f64, f64)> = (0..40)
+            .map(|k| {
+                let c = road.centerline(5.0 + 17.0 * k as f64);
+                let d = 1.9 * ((k % 5) as f64 - 2.0);
+                let (sh, ch) = c.heading_rad.sin_cos();
+                (c.x_m - sh * d, c.y_m + ch * d, c.station_m - 0.1)
+            })
+            .collect();
+        for condition in [Condition::Measured, Condition::Wet] {
+            let s = ConditionSurface::for_vehicle(&road, condition, None, 0.75);
+            let mut batch = vec![SurfacePoint::default(); queries.len()];
+            s.surface_at_many(&queries, &mut batch);
+            for (q, b) in queries.iter().zip(&batch) {
+                assert_eq!(*b, s.surface_at(q.0, q.1, q.2), "{condition:?} {q:?}");
+            }
+        }
     }
 }

@@ -42,7 +42,7 @@
 
 use crate::audit::report::{Outcome, RunMetrics, RunTrace};
 use crate::driver::DriverVehicle;
-use crate::road::{Curve, Direction, Surface};
+use crate::road::{Curve, Direction, Surface, SurfacePoint};
 use crate::sim::{ArticulatedChannels, Telemetry, Termination};
 use crate::tire::{PeakTable, TireSample};
 use crate::units::{mps_to_kmh, G_MPS2, TELEMETRY_PERIOD_S};
@@ -463,6 +463,8 @@ pub fn envelope_metrics_with(
         edge_excess_m: f64::NEG_INFINITY,
         ..EnvelopeMetrics::default()
     };
+    let mut queries = vec![(0.0, 0.0, 0.0); envelope.len()];
+    let mut points = vec![SurfacePoint::default(); envelope.len()];
     for &i in rows {
         m.cg_deviation_m = m.cg_deviation_m.max(tel.lateral_offset_m[i].abs());
         if tel.len() < 2 {
@@ -470,13 +472,14 @@ pub fn envelope_metrics_with(
         }
         let half_lane = 0.5 * road.centerline(tel.station_m[i]).lane_width_m;
         let (sn, cs) = yaw_rad(tel, i).sin_cos();
-        let (mut left, mut right) = (f64::NEG_INFINITY, f64::INFINITY);
-        for p in envelope {
+        for (q, p) in queries.iter_mut().zip(envelope) {
             let x = tel.x_m[i] + cs * p.x_m - sn * p.y_m;
             let y = tel.y_m[i] + sn * p.x_m + cs * p.y_m;
-            let d = road
-                .surface_at(x, y, tel.station_m[i] + p.x_m)
-                .lateral_offset_m;
+            *q = (x, y, tel.station_m[i] + p.x_m);
+        }
+        road.surface_at_many(&queries, &mut points);
+        let (mut left, mut right) = (f64::NEG_INFINITY, f64::INFINITY);
+        for d in points.iter().map(|p| p.lateral_offset_m) {
             left = left.max(d);
             right = right.min(d);
         }

@@ -664,6 +664,7 @@ impl Surface for Road {
         }
     }
 
+    #[inline]
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
         let (s, d) = self.project(x_m, y_m, station_hint_m);
         let (z, cs, g, c, sn, fl, fr) = if s >= self.start_m && s <= self.end_m {
@@ -711,6 +712,12 @@ impl Surface for Road {
             height_m: z - cs * d + bump,
             normal_world: Vector3::new(nx * inv_n, ny * inv_n, inv_n),
             friction: if left { fl } else { fr },
+        }
+    }
+
+    fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
+        for (q, o) in queries.iter().zip(out.iter_mut()) {
+            *o = self.surface_at(q.0, q.1, q.2);
         }
     }
 

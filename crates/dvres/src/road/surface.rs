@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 
 /// The road surface under one point of the world plane.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SurfacePoint {
     /// Station of the point's projection on the reference line (lane centre), m.
     pub station_m: f64,
@@ -61,6 +61,15 @@ pub trait Surface: Send + Sync {
     /// The surface under world point (`x_m`, `y_m`). `station_hint_m` is a nearby station
     /// (the previous answer for that wheel) from which the projection starts.
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint;
+    /// [`Self::surface_at`] for every `(x_m, y_m, station_hint_m)` of `queries`, written to
+    /// `out` (same length). A vehicle asks for all its wheels at once, so that an
+    /// implementation can run the independent queries back to back (the default asks one
+    /// by one).
+    fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
+        for (q, o) in queries.iter().zip(out.iter_mut()) {
+            *o = self.surface_at(q.0, q.1, q.2);
+        }
+    }
     /// Spacing of the road's elevation profile under the wheels, m: the unevenness a wheel
     /// meets changes over this distance (a measured or ISO 8608 profile), so the simulation
     /// must resolve it. `None` (the default) for a surface whose height varies only with the

@@ -57,7 +57,7 @@
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use super::{Vehicle, MAX_TIRES};
-use crate::road::Surface;
+use crate::road::{Surface, SurfacePoint};
 use crate::tire::{TireForces, TireInput};
 use crate::units::G_MPS2;
 
@@ -172,6 +172,10 @@ pub struct FullWork {
     inputs: Vec<TireInput>,
     forces: Vec<TireForces>,
     contacts: Vec<Contact>,
+    /// Per tire: the road query at its wheel centre (world x, y, station hint) and its
+    /// answer, made for all tires before any is used.
+    queries: Vec<(f64, f64, f64)>,
+    surfaces: Vec<SurfacePoint>,
     /// The stiff tire and wheel-spin rates [`crate::ode::System::freeze_jacobian`] keeps
     /// for a step.
     stiff: StiffRates,
@@ -240,6 +244,8 @@ impl FullWork {
             inputs: vec![TireInput::default(); v.tires.len()],
             forces: vec![TireForces::ZERO; v.tires.len()],
             contacts: vec![Contact::default(); v.tires.len()],
+            queries: vec![(0.0, 0.0, 0.0); v.tires.len()],
+            surfaces: vec![SurfacePoint::default(); v.tires.len()],
             stiff: StiffRates::new(v),
         }
     }

@@ -94,6 +94,17 @@ impl FullModel<'_> {
     ) -> Vector3<f64> {
         let (v, lay) = (self.v, &self.layout);
         let mut n_sum = Vector3::zeros();
+        // Every wheel's road query first, in one call: they are independent of each other,
+        // and the processor overlaps them when no tire's contact work sits between them.
+        for (s, st) in v.stations.iter().enumerate() {
+            let z = x[lay.bump(s)];
+            for t in st.first_tire..st.first_tire + st.tire_count {
+                let p_body = Vector3::new(st.x_body_m, v.tires[t].y_body_m, st.z_body_m + z);
+                let c_world = b.pos + b.rm * p_body;
+                w.queries[t] = (c_world.x, c_world.y, w.tires[t].station_m);
+            }
+        }
+        self.road.surface_at_many(&w.queries, &mut w.surfaces);
         for (s, st) in v.stations.iter().enumerate() {
             let z = x[lay.bump(s)];
             let zd = x[lay.bump_rate(s)];
@@ -102,9 +113,7 @@ impl FullModel<'_> {
                 let ts = &v.tires[t];
                 let p_body = Vector3::new(st.x_body_m, ts.y_body_m, st.z_body_m + z);
                 let c_world = b.pos + b.rm * p_body;
-                let sp = self
-                    .road
-                    .surface_at(c_world.x, c_world.y, w.tires[t].station_m);
+                let sp = w.surfaces[t];
                 let n = sp.normal_world;
                 n_sum += n;
                 // Everything below is in body axes (one rotation of the normal per tire).
