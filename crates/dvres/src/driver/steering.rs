@@ -13,9 +13,9 @@
 //! the time its steering takes to act, and scales the road's curvature average over L to
 //! the same horizon (on an arc both terms are L'²κ/2). With L' = L (every car up to 160
 //! km/h) this is the plain single-point preview. With it alone the loop of a loaded bus or
-//! truck rings above 90 km/h and that of the 79 t vehicle diverges above 75 km/h on a
-//! straight road ([`PreviewParams::lag_preview_multiple`]). The driver
-//! and asks for the path curvature that cancels `gain` of that error over the preview,
+//! truck rings at 100 km/h and that of the 79 t vehicle diverges from 80 km/h on a straight
+//! road ([`PreviewParams::lag_preview_multiple`]). The driver then asks for the path
+//! curvature that cancels `gain` of that error over the preview,
 //! κ_cmd = κ_road(s + v·t_ff) − gain·2/L²·(y_p + ∫e dt / T_i),
 //! with the feed-forward lead t_ff = t_lead + f_lag·(m·v/ΣC − L/(3v)): the vehicle's lateral
 //! lag m·v/ΣC (single-track model) less the preview's own lead on a spiral, L/3 (0.25 s for a
@@ -366,7 +366,7 @@ impl PreviewSteering {
         vehicle: &DriverVehicle,
     ) -> (f64, (f64, f64)) {
         let v = obs.speed_mps.abs().max(1.0);
-        let (l, l_fb) = self.preview_distances_m(v, vehicle);
+        let (l, l_horizon) = self.preview_distances_m(v, vehicle);
         let kappa_vehicle = obs.yaw_rate_radps / v;
         // Simpson on an even number of intervals of ∫₀ᴸ (L − u) κ(s + u) du.
         let n = PREVIEW_SAMPLES;
@@ -386,10 +386,10 @@ impl PreviewSteering {
         road_term *= h / 3.0;
         // The vehicle's own path over L', the road's curvature over L scaled to L'.
         let y_p = obs.lateral_offset_m
-            + l_fb * course_error_rad(obs).sin()
-            + 0.5 * l_fb * l_fb * kappa_vehicle
-            - (l_fb * l_fb) / (l * l) * road_term;
-        (y_p, (l, l_fb))
+            + l_horizon * course_error_rad(obs).sin()
+            + 0.5 * l_horizon * l_horizon * kappa_vehicle
+            - (l_horizon * l_horizon) / (l * l) * road_term;
+        (y_p, (l, l_horizon))
     }
 
     /// Commanded road-wheel angle, rad, before the actuator.
