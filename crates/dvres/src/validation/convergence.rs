@@ -44,15 +44,19 @@ const G31_JSON: &str = r#"{
   "interpolation": { "method": "mq", "shape_parameter_m": null }
 }"#;
 
-/// The audit's constant-speed run of `id` at `speed_kmh` with integrator step `step_s`.
+/// The audit's constant-speed run of `id` at `speed_kmh` with integrator step `step_s`; with
+/// `held` its drive held as in the limit runs ([`crate::vehicle::Vehicle::with_held_drive`]),
+/// else the vehicle's own driveline.
 fn run(
     id: &str,
     road: &dyn Surface,
     curve: &crate::road::Curve,
     speed_kmh: f64,
     step_s: f64,
+    held: bool,
 ) -> Result<RunEvaluation, String> {
     let v = classes::builtin(id).ok_or("no such class")?;
+    let v = if held { v.with_held_drive() } else { v };
     let options = AuditOptions::default();
     let speed = kmh_to_mps(speed_kmh);
     let approach = options.approach_min_m.max(options.approach_time_s * speed);
@@ -138,8 +142,8 @@ pub fn group(options: ValidationOptions) -> Group {
                 Value::num(v.spin_slip_rate_radps() * 0.01, "", 2),
             ));
         }
-        let coarse = run(id, &surface, &curve, speed, 0.01);
-        let fine = run(id, &surface, &curve, speed, 0.005);
+        let coarse = run(id, &surface, &curve, speed, 0.01, false);
+        let fine = run(id, &surface, &curve, speed, 0.005, false);
         match (coarse, fine) {
             (Ok(c), Ok(f)) => {
                 for ((name, unit, decimals, vc), (_, _, _, vf)) in
@@ -166,17 +170,160 @@ pub fn group(options: ValidationOptions) -> Group {
             )),
         }
     }
+    if !options.quick {
+        rows.extend(samples_sweep());
+    }
     finish(rows)
 }
+
+/// The road samples of the sweep (file name, content): every file of `road-samples/`.
+const SAMPLES: [(&str, &str); 7] = [
+    (
+        "brenner_ramp.xml",
+        include_str!("../../../../road-samples/brenner_ramp.xml"),
+    ),
+    (
+        "brenner_ramp.xodr",
+        include_str!("../../../../road-samples/brenner_ramp.xodr"),
+    ),
+    (
+        "field_tests.json",
+        include_str!("../../../../road-samples/field_tests.json"),
+    ),
+    (
+        "g31.json",
+        include_str!("../../../../road-samples/g31.json"),
+    ),
+    (
+        "mountain.json",
+        include_str!("../../../../road-samples/mountain.json"),
+    ),
+    (
+        "noisy_survey.csv",
+        include_str!("../../../../road-samples/noisy_survey.csv"),
+    ),
+    (
+        "noisy_survey_profile.json",
+        include_str!("../../../../road-samples/noisy_survey_profile.json"),
+    ),
+];
+/// Curves of each sample in the sweep (the first ones along the road).
+const SWEEP_CURVES: usize = 3;
+/// Lateral accelerations of the sweep's test speeds, v = √(a_y·R), m/s².
+const SWEEP_AY_MPS2: [f64; 2] = [2.0, 3.5];
+/// Test speed bounds of the sweep, km/h.
+const SWEEP_SPEED_KMH: (f64, f64) = (20.0, 120.0);
+
+/// The largest change of F_RMS and of LTR_max under step halving, per class, over the first
+/// [`SWEEP_CURVES`] curves of every road sample at [`SWEEP_AY_MPS2`] (dry, drive held as in
+/// the limit runs), with the case that gives it: DESIGN §5's criterion over the roads the
+/// audit is shown on.
+fn samples_sweep() -> Vec<CaseRow> {
+    let mut worst: Vec<ClassWorst> = classes::ids()
+        .iter()
+        .map(|id| (*id, [(0.0, String::new()), (0.0, String::new())], 0))
+        .collect();
+    let mut rows = Vec::new();
+    for (name, text) in SAMPLES {
+        let road = match import(text.as_bytes(), None) {
+            Ok(i) => i.road,
+            Err(e) => {
+                rows.push(CaseRow::error(
+                    format!("step halving on {name}"),
+                    "—",
+                    e.to_string(),
+                ));
+                continue;
+            }
+        };
+        let surface = ConditionSurface::new(&road, Condition::Dry);
+        for curve in road.curves().iter().take(SWEEP_CURVES) {
+            for (id, w, cases) in worst.iter_mut() {
+                for ay in SWEEP_AY_MPS2 {
+                    let kmh = (3.6 * (ay * curve.min_radius_m).sqrt())
+                        .clamp(SWEEP_SPEED_KMH.0, SWEEP_SPEED_KMH.1);
+                    let (c, f) = match (
+                        run(id, &surface, curve, kmh, 0.01, true),
+                        run(id, &surface, curve, kmh, 0.005, true),
+                    ) {
+                        (Ok(c), Ok(f)) => (c, f),
+                        (Err(e), _) | (_, Err(e)) => {
+                            rows.push(CaseRow::error(
+                                format!("{id} on {name} curve {} at {kmh:.1} km/h", curve.curve_no),
+                                "—",
+                                e,
+                            ));
+                            continue;
+                        }
+                    };
+                    *cases += 1;
+                    let changes = [
+                        (c.metrics.f_rms_n, f.metrics.f_rms_n),
+                        (c.metrics.ltr_max, f.metrics.ltr_max),
+                    ];
+                    for ((vc, vf), slot) in changes.into_iter().zip(w.iter_mut()) {
+                        let d = (vc - vf).abs() / vf.abs();
+                        if d > slot.0 || !d.is_finite() {
+                            let case = format!("{name} curve {} at {kmh:.1} km/h", curve.curve_no);
+                            *slot = (d, case);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for (id, w, cases) in worst {
+        for ((d, case), metric) in w.into_iter().zip(["F_RMS", "LTR max"]) {
+            let row = CaseRow::scored(
+                format!(
+                    "{id}, {cases} runs over the road samples (a_y 2 and 3.5 m/s², dry): \
+                     largest change of {metric} ({case})"
+                ),
+                "the same runs at step 0.005 s (DESIGN §5)",
+                Value::num(0.0, "%", 2),
+                Value::num(100.0 * d, "%", 2),
+                Tolerance::Absolute(100.0 * TOL_STEP_REL),
+            );
+            rows.push(if row.verdict == Verdict::Fail && metric == "LTR max" {
+                row.with_note(format!(
+                    "{id}, LTR max over the road samples: {LTR_MAX_DIAGNOSIS}"
+                ))
+            } else {
+                row
+            });
+        }
+    }
+    rows
+}
+
+/// Per class: its id, the largest changes of F_RMS and of LTR_max with the case of each, and
+/// the number of runs compared.
+type ClassWorst = (&'static str, [(f64, String); 2], usize);
+
+/// What misses the step criterion when LTR_max does over the road samples.
+const LTR_MAX_DIAGNOSIS: &str = "the largest 0.01 s sample of |LTR| on a class B rough road, \
+where the wheel hop (51–78 rad/s, ω·h ≈ 0.5–0.8 at 0.01 s) swings each wheel's load: a few \
+samples near a load peak decide it, and halving the step moves that peak. In the same runs \
+F_RMS moves by at most 0.02 % and the rollover criterion's 0.2 s mean of |LTR| converges \
+(the G31 rows above). Not fixed: the default step halved would double the cost of every \
+run, and ROS2 moves LTR_max more (README, Integrator).";
 
 fn finish(rows: Vec<CaseRow>) -> Group {
     Group {
         title: "Convergence: step 0.01 s against 0.005 s".into(),
         method: "The audit's constant-speed run through the G31 curve (seed 002 §4: MQ \
 interpolation, ISO 8608 class B profile, dry) at the default integrator step 0.01 s (\"ours\") \
-and at 0.005 s (the reference), every metric the audit reports or its criteria use."
+and at 0.005 s (the reference), every metric the audit reports or its criteria use. Then \
+DESIGN §5's two metrics, F_RMS and LTR_max, over the first three curves of every road \
+sample × the five classes at v = √(a_y·R) for a_y 2 and 3.5 m/s² (20–120 km/h, dry, the \
+drive held as in the limit runs): the \
+largest change per class and the case that gives it. LTR_max is the largest 0.01 s sample \
+of the whole vehicle's |LTR| on a rough road, the most step-sensitive metric there; the \
+rollover criterion reads its 0.2 s mean."
             .into(),
-        quick_note: Some("`--quick`: the suv only (of suv, truck, heavy_duty).".into()),
+        quick_note: Some(
+            "`--quick`: the suv only (of suv, truck, heavy_duty), no road-samples sweep.".into(),
+        ),
         rows,
     }
 }
