@@ -197,6 +197,15 @@ impl<'a> ConditionSurface<'a> {
             factor: tire_friction_factor,
         }
     }
+
+    /// The condition's friction in place of the road's (when it sets one), times the
+    /// vehicle's tire factor.
+    fn apply_friction(&self, p: &mut SurfacePoint) {
+        if let Some(mu) = self.friction {
+            p.friction = mu;
+        }
+        p.friction *= self.factor;
+    }
 }
 
 impl Surface for ConditionSurface<'_> {
@@ -218,19 +227,13 @@ impl Surface for ConditionSurface<'_> {
     }
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint {
         let mut p = self.inner.surface_at(x_m, y_m, station_hint_m);
-        if let Some(mu) = self.friction {
-            p.friction = mu;
-        }
-        p.friction *= self.factor;
+        self.apply_friction(&mut p);
         p
     }
     fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
         self.inner.surface_at_many(queries, out);
         for p in out.iter_mut() {
-            if let Some(mu) = self.friction {
-                p.friction = mu;
-            }
-            p.friction *= self.factor;
+            self.apply_friction(p);
         }
     }
     fn profile_spacing_m(&self) -> Option<f64> {

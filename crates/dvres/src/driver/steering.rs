@@ -357,14 +357,14 @@ impl PreviewSteering {
         )
     }
 
-    /// Predicted lateral error y_p, m (module docs), and the distances (L, L'), m
+    /// Predicted lateral error y_p, m (module docs), and the preview distance L, m
     /// ([`Self::preview_distances_m`]).
     pub fn predicted_error_m(
         &self,
         obs: &Observation,
         road: &dyn Surface,
         vehicle: &DriverVehicle,
-    ) -> (f64, (f64, f64)) {
+    ) -> (f64, f64) {
         let v = obs.speed_mps.abs().max(1.0);
         let (l, l_horizon) = self.preview_distances_m(v, vehicle);
         let kappa_vehicle = obs.yaw_rate_radps / v;
@@ -389,7 +389,7 @@ impl PreviewSteering {
             + l_horizon * course_error_rad(obs).sin()
             + 0.5 * l_horizon * l_horizon * kappa_vehicle
             - (l_horizon * l_horizon) / (l * l) * road_term;
-        (y_p, (l, l_horizon))
+        (y_p, l)
     }
 
     /// Commanded road-wheel angle, rad, before the actuator.
@@ -401,7 +401,7 @@ impl PreviewSteering {
         dt_s: f64,
     ) -> f64 {
         let v = obs.speed_mps.abs().max(1.0);
-        let (y_p, (l, _)) = self.predicted_error_m(obs, road, vehicle);
+        let (y_p, l) = self.predicted_error_m(obs, road, vehicle);
         // Relative to where the driver wants the CG: the envelope's centring offset.
         let y_p =
             y_p - vehicle.envelope_centring_m(road.centerline(obs.station_m + l).curvature_per_m);

@@ -715,12 +715,6 @@ impl Surface for Road {
         }
     }
 
-    fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
-        for (q, o) in queries.iter().zip(out.iter_mut()) {
-            *o = self.surface_at(q.0, q.1, q.2);
-        }
-    }
-
     fn profile_spacing_m(&self) -> Option<f64> {
         self.profile.as_ref().map(TrackProfile::spacing_m)
     }

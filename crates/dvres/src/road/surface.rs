@@ -62,9 +62,10 @@ pub trait Surface: Send + Sync {
     /// (the previous answer for that wheel) from which the projection starts.
     fn surface_at(&self, x_m: f64, y_m: f64, station_hint_m: f64) -> SurfacePoint;
     /// [`Self::surface_at`] for every `(x_m, y_m, station_hint_m)` of `queries`, written to
-    /// `out` (same length). A vehicle asks for all its wheels at once, so that an
-    /// implementation can run the independent queries back to back (the default asks one
-    /// by one).
+    /// `out` (same length). A vehicle asks for all its wheels at once, so that the
+    /// independent queries run back to back: the default asks one by one, its calls to
+    /// `surface_at` dispatched statically for the implementing type. A wrapper around a
+    /// `dyn Surface` forwards the whole batch.
     fn surface_at_many(&self, queries: &[(f64, f64, f64)], out: &mut [SurfacePoint]) {
         for (q, o) in queries.iter().zip(out.iter_mut()) {
             *o = self.surface_at(q.0, q.1, q.2);

@@ -176,7 +176,8 @@ pub fn group(options: ValidationOptions) -> Group {
     finish(rows)
 }
 
-/// The road samples of the sweep (file name, content): every file of `road-samples/`.
+/// The road samples of the sweep (file name, content): every file of `road-samples/` but its
+/// README (a unit test compares the list with the directory).
 const SAMPLES: [(&str, &str); 7] = [
     (
         "brenner_ramp.xml",
@@ -325,5 +326,25 @@ rollover criterion reads its 0.2 s mean."
             "`--quick`: the suv only (of suv, truck, heavy_duty), no road-samples sweep.".into(),
         ),
         rows,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SAMPLES;
+
+    #[test]
+    fn the_sweep_embeds_every_road_sample() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../road-samples");
+        let mut on_disk: Vec<String> = std::fs::read_dir(dir)
+            .expect("road-samples")
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n != "README.md")
+            .collect();
+        on_disk.sort();
+        let mut embedded: Vec<&str> = SAMPLES.iter().map(|(n, _)| *n).collect();
+        embedded.sort();
+        assert_eq!(on_disk, embedded);
     }
 }

@@ -172,8 +172,9 @@ pub struct FullWork {
     inputs: Vec<TireInput>,
     forces: Vec<TireForces>,
     contacts: Vec<Contact>,
-    /// Per tire: the road query at its wheel centre (world x, y, station hint) and its
-    /// answer, made for all tires before any is used.
+    /// Per tire: its wheel centre (world axes, m), the road query there (world x, y,
+    /// station hint) and its answer, made for all tires before any is used.
+    wheel_centres_world: Vec<Vector3<f64>>,
     queries: Vec<(f64, f64, f64)>,
     surfaces: Vec<SurfacePoint>,
     /// The stiff tire and wheel-spin rates [`crate::ode::System::freeze_jacobian`] keeps
@@ -244,6 +245,7 @@ impl FullWork {
             inputs: vec![TireInput::default(); v.tires.len()],
             forces: vec![TireForces::ZERO; v.tires.len()],
             contacts: vec![Contact::default(); v.tires.len()],
+            wheel_centres_world: vec![Vector3::zeros(); v.tires.len()],
             queries: vec![(0.0, 0.0, 0.0); v.tires.len()],
             surfaces: vec![SurfacePoint::default(); v.tires.len()],
             stiff: StiffRates::new(v),

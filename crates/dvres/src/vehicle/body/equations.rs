@@ -101,6 +101,7 @@ impl FullModel<'_> {
             for t in st.first_tire..st.first_tire + st.tire_count {
                 let p_body = Vector3::new(st.x_body_m, v.tires[t].y_body_m, st.z_body_m + z);
                 let c_world = b.pos + b.rm * p_body;
+                w.wheel_centres_world[t] = c_world;
                 w.queries[t] = (c_world.x, c_world.y, w.tires[t].station_m);
             }
         }
@@ -112,7 +113,7 @@ impl FullModel<'_> {
             for t in st.first_tire..st.first_tire + st.tire_count {
                 let ts = &v.tires[t];
                 let p_body = Vector3::new(st.x_body_m, ts.y_body_m, st.z_body_m + z);
-                let c_world = b.pos + b.rm * p_body;
+                let c_world = w.wheel_centres_world[t];
                 let sp = w.surfaces[t];
                 let n = sp.normal_world;
                 n_sum += n;
