@@ -790,7 +790,7 @@ components:
           description: Directions of travel audited, in report order. Default both.
         options:
           type: object
-          description: "Audit options: safety_margin (0.182), ltr_limit (0.8), speed_step_kmh (5), max_speed_kmh (160), speed_unit (kmh | mph: 5 mph steps and recommended_speed_mph), friction_percentile (null = the mean μ of each condition; p in (0, 50] audits μ_mean + z_p·σ with seed 002 table 2 spreads, 5 → μ − 1.645·σ), traces (true), search (staged | reference; default staged: the limits that can govern to 1 km/h, the others the highest pass on a 5 km/h grid; reference: every limit to 1 km/h), integrator (rk4 | ros2; default rk4; ros2 is a screening option at about 0.6 of the cost whose LTR_max moves by up to 2.5 % for cars and 3.5 % for the bus when its step is halved), ..."
+          description: "Audit options: safety_margin (0.182), ltr_limit (0.8), speed_step_kmh (5), max_speed_kmh (160), speed_unit (kmh | mph: 5 mph steps and recommended_speed_mph), friction_percentile (null = the mean μ of each condition; p in (0, 50] audits μ_mean + z_p·σ with seed 002 table 2 spreads, 5 → μ − 1.645·σ), traces (true), search (staged | reference; default staged: the limits that can govern to 1 km/h, the others the highest pass on a 5 km/h grid; reference: every limit to 1 km/h), integrator (rk4 | ros2; default rk4; ros2 is a screening option at about 0.6 of the cost whose LTR_max moves by up to 2.7 % for cars and 0.75 % for the bus when its step is halved), ..."
     Audit:
       type: object
       required: [id, road_id, status, progress]

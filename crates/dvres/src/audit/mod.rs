@@ -113,8 +113,8 @@ pub enum AuditIntegrator {
     #[default]
     Rk4,
     /// ROS2 ([`IntegratorKind::Ros2`]): 2 evaluations per step, about 0.6 of RK4's time.
-    /// Halving its step moves LTR_max by up to 2.5 % for the cars, 3.5 % for the bus and
-    /// 0.52 % for the truck (DESIGN §5 asks < 0.5 %), by at most 0.15 % for heavy_duty,
+    /// Halving its step moves LTR_max by up to 2.7 % for the cars and 0.75 % for the bus
+    /// (DESIGN §5 asks < 0.5 %), by at most 0.45 % for the truck and 0.16 % for heavy_duty,
     /// over the road-samples' curves ([`crate::sim`]); a screening option, not the default.
     Ros2,
 }

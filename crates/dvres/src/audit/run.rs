@@ -596,7 +596,7 @@ fn search_note(search: SearchStrategy, tolerance_kmh: f64) -> Option<String> {
 fn integrator_note(integrator: AuditIntegrator) -> Option<String> {
     (integrator == AuditIntegrator::Ros2).then(|| {
         "Runs integrated by ROS2 at 10 ms (screening): halving its step moves LTR_max by up \
-         to 2.5 % for cars and 3.5 % for the bus, against DESIGN §5's 0.5 %."
+         to 2.7 % for cars and 0.75 % for the bus, against DESIGN §5's 0.5 %."
             .to_string()
     })
 }

@@ -86,6 +86,13 @@ impl TrackProfile {
     }
 
     /// Height of the left (`left = true`) or right track at `station_m`, m; 0 outside the profile.
+    ///
+    /// Between samples the height is the Catmull-Rom cubic through the four nearest samples:
+    /// it passes through every sample and its slope is continuous. A wheel at speed v feels
+    /// the slope as vertical velocity v·dz/ds; joining samples by straight lines would turn
+    /// that into a step at every sample (every 4 ms at 90 km/h and 0.1 m spacing), which a
+    /// fixed-step integrator resolves only to first order, so the peak load transfer would
+    /// not converge under step halving (DESIGN §5).
     #[inline]
     pub fn height_m(&self, station_m: f64, left: bool) -> f64 {
         let track = if left { &self.left_m } else { &self.right_m };
@@ -104,7 +111,21 @@ impl TrackProfile {
         let t = u - i as f64;
         let a = track[i] as f64;
         let b = track[i + 1] as f64;
-        a + t * (b - a)
+        // Catmull-Rom: the tangent at a sample is the central difference of its neighbours;
+        // at the profile's ends the missing neighbour is the chord's extrapolation.
+        let before = if i > 0 {
+            track[i - 1] as f64
+        } else {
+            2.0 * a - b
+        };
+        let after = if i + 2 < track.len() {
+            track[i + 2] as f64
+        } else {
+            2.0 * b - a
+        };
+        let (ta, tb) = (0.5 * (b - before), 0.5 * (after - a));
+        let chord = b - a;
+        a + t * (ta + t * (3.0 * chord - 2.0 * ta - tb + t * (ta + tb - 2.0 * chord)))
     }
 
     /// The samples of one track between two stations (clipped to the profile), m.
@@ -120,5 +141,67 @@ impl TrackProfile {
             return Vec::new();
         }
         track[i0..i1].iter().map(|&v| v as f64).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// f32 storage of heights of order 1 m, relative to the f64 arithmetic.
+    const STORAGE_TOL_M: f64 = 1e-6;
+
+    fn profile(heights_m: impl Fn(f64) -> f64, n: usize, spacing_m: f64) -> TrackProfile {
+        let track: Vec<f32> = (0..n)
+            .map(|i| heights_m(i as f64 * spacing_m) as f32)
+            .collect();
+        TrackProfile {
+            start_m: 0.0,
+            spacing_m,
+            inv_spacing_m: 1.0 / spacing_m,
+            left_m: track.clone(),
+            right_m: track,
+        }
+    }
+
+    #[test]
+    fn passes_through_samples_and_is_zero_outside() {
+        let p = profile(|s| (3.0 * s).sin(), 40, 0.1);
+        for i in 0..40 {
+            let s = i as f64 * 0.1;
+            assert!(
+                (p.height_m(s, true) - (3.0 * s).sin()).abs() < STORAGE_TOL_M,
+                "{s}"
+            );
+        }
+        assert_eq!(p.height_m(-0.01, true), 0.0);
+        assert_eq!(p.height_m(3.95, false), 0.0);
+    }
+
+    #[test]
+    fn reproduces_a_parabola_between_interior_samples() {
+        // Central differences are exact on a parabola, so the cubic Hermite is too.
+        let z = |s: f64| 0.05 * s * s - 0.2 * s + 0.1;
+        let p = profile(z, 30, 0.25);
+        for k in 0..=200 {
+            let s = 0.25 + k as f64 * (6.25 - 0.5) / 200.0;
+            assert!((p.height_m(s, true) - z(s)).abs() < STORAGE_TOL_M, "{s}");
+        }
+    }
+
+    #[test]
+    fn slope_is_continuous_across_samples() {
+        // A rough sequence: the one-sided slopes at each interior sample agree to the
+        // finite-difference error, while straight lines between samples would jump.
+        let p = profile(|s| ((s * 37.0).sin() * 7.0).fract() * 0.01, 50, 0.1);
+        let eps = 1e-6;
+        let mut largest_jump = 0.0f64;
+        for i in 2..47 {
+            let s = i as f64 * 0.1;
+            let left_slope = (p.height_m(s, true) - p.height_m(s - eps, true)) / eps;
+            let right_slope = (p.height_m(s + eps, true) - p.height_m(s, true)) / eps;
+            largest_jump = largest_jump.max((left_slope - right_slope).abs());
+        }
+        assert!(largest_jump < 1e-3, "slope jump {largest_jump}");
     }
 }

@@ -21,12 +21,12 @@
 //! | case | RK4 2.5 ms | RK4 5 ms | RK4 10 ms | Heun 2.5 ms | Heun 5 ms | ROS2 5 ms | ROS2 10 ms |
 //! |---|---|---|---|---|---|---|---|
 //! | suv smooth, 25 m/s, 40° | 0.0000 % | 0.0000 % | 0.0001 % | 0.0003 % | 0.0015 % | 0.0042 % | 0.017 % |
-//! | suv ISO 8608 C, 25 m/s, 40° | 0.032 % | 0.17 % | 0.36 % | 0.019 % | 0.065 % | 0.24 % | 0.87 % |
-//! | suv ISO 8608 C, 50 m/s, 10° | 0.037 % | 0.060 % | 1.75 % | 0.046 % | 0.38 % | 0.41 % | 1.3 % |
-//! | heavy_duty ISO C, 7 m/s, 630° | 0.003 % | 0.043 % | 0.047 % | 0.041 % | 0.035 % | 0.0066 % | 0.10 % |
+//! | suv ISO 8608 C, 25 m/s, 40° | 0.0021 % | 0.014 % | 0.10 % | 0.14 % | 0.57 % | 0.21 % | 0.85 % |
+//! | suv ISO 8608 C, 50 m/s, 10° | 0.022 % | 0.052 % | 1.37 % | 0.012 % | 0.18 % | 0.85 % | 1.06 % |
+//! | heavy_duty ISO C, 7 m/s, 630° | 0.0006 % | 0.0016 % | 0.0020 % | 0.0048 % | 0.0022 % | 0.032 % | 0.11 % |
 //!
-//! (largest of the two errors; the ROS2 columns come from a later sitting than the others,
-//! whose figures vary by a few hundredths of a per cent between sittings.)
+//! (largest of the two errors; the rough plane's heights are Catmull-Rom cubics between
+//! samples 0.05 m apart, like the road's profiles, so their slope has no steps.)
 //!
 //! The smooth-road response is resolved at 10 ms; what needs
 //! smaller steps is the road profile under a fast wheel: at 50 m/s a 10 ms step covers 0.5 m,
@@ -44,13 +44,12 @@
 //! and takes about 0.6 of RK4's time per simulated second; the audit offers it as a
 //! screening option (`AuditOptions::integrator`), not as the default. Over the audit's
 //! held-speed runs through the road-samples' curves (170 cases: the first three curves of
-//! each file × the five classes × a_y 2 and 3.5 m/s², class B roughness on most), halving
-//! the 10 ms step moves LTR_max by up to 2.5 % for the cars, 3.5 % for the bus (the 0.01 s
-//! peak on `noisy_survey_profile.json` curve 2 at 108 km/h; 0.55 % in the next case),
-//! 0.52 % for the truck and 0.15 % for heavy_duty (30 of the 170 cases above DESIGN §5's
-//! 0.5 %: 27 sedan or suv, 2 bus, 1 truck); RK4 moves it by up to 1.1 % (3 cases: the
-//! truck on `noisy_survey.csv` curve 1 at 88 km/h, the sedan on both brenner_ramp files'
-//! curve 1 at 0.53 and 0.77 %). F_RMS moves by at most 0.2 % under either.
+//! each file × the five classes × a_y 2 and 3.5 m/s², class B or C roughness on all),
+//! halving the 10 ms step moves LTR_max by up to 2.7 % for the cars, 0.75 % for the bus
+//! (`noisy_survey_profile.json` curve 3 at 72 km/h), 0.45 % for the truck and 0.16 % for
+//! heavy_duty (27 of the 170 cases above DESIGN §5's 0.5 %: 25 sedan or suv, 2 bus); RK4
+//! moves it by at most 0.36 % (the sedan on `brenner_ramp.xodr` curve 1 at 88 km/h; 0 cases
+//! above 0.5 %). F_RMS moves by at most 0.21 % under ROS2 and 0.016 % under RK4.
 
 pub mod control;
 pub mod open_loop;

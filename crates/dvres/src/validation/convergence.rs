@@ -25,8 +25,8 @@ a driven dual tire whose load the class B profile swings at ≈ 30 Hz. The drive
 wheel spin and its tires' longitudinal slip lag form an oscillator whose ω_n·h at 0.01 s is \
 the info row below: RK4's error per step on such a mode is ≈ (ω_n·h)⁵/120, a few per cent \
 above 1.5, so its Fx is under-resolved while Fz, F_max, F_RMS and the LTRs (which average it \
-out) converge. Tried: the same run at 0.005, 0.0025, 0.002 and 0.001 s agrees to 0.02 % \
-(0.1202), so the default step alone is short; halving the step for every vehicle whose \
+out) converge. Tried: the same run at 0.005 s is within 0.13 % of the runs at 0.0025 and \
+0.001 s (0.1220), so the default step alone is short; halving the step for every vehicle whose \
 ω_n·h exceeds 1 would double the cost of every run (the cars' ω_n·h is ≈ 1.95 too, though \
 their metrics converge), and a longer lag would change the tire. Not fixed: it needs the \
 spin and slip states stepped implicitly (their 2 × 2 linear system solved over the step).";
@@ -285,13 +285,7 @@ fn samples_sweep() -> Vec<CaseRow> {
                 Value::num(100.0 * d, "%", 2),
                 Tolerance::Absolute(100.0 * TOL_STEP_REL),
             );
-            rows.push(if row.verdict == Verdict::Fail && metric == "LTR max" {
-                row.with_note(format!(
-                    "{id}, LTR max over the road samples: {LTR_MAX_DIAGNOSIS}"
-                ))
-            } else {
-                row
-            });
+            rows.push(row);
         }
     }
     rows
@@ -300,14 +294,6 @@ fn samples_sweep() -> Vec<CaseRow> {
 /// Per class: its id, the largest changes of F_RMS and of LTR_max with the case of each, and
 /// the number of runs compared.
 type ClassWorst = (&'static str, [(f64, String); 2], usize);
-
-/// What misses the step criterion when LTR_max does over the road samples.
-const LTR_MAX_DIAGNOSIS: &str = "the largest 0.01 s sample of |LTR| on a class B rough road, \
-where the wheel hop (51–78 rad/s, ω·h ≈ 0.5–0.8 at 0.01 s) swings each wheel's load: a few \
-samples near a load peak decide it, and halving the step moves that peak. In the same runs \
-F_RMS moves by at most 0.02 % and the rollover criterion's 0.2 s mean of |LTR| converges \
-(the G31 rows above). Not fixed: the default step halved would double the cost of every \
-run, and ROS2 moves LTR_max more (README, Integrator).";
 
 fn finish(rows: Vec<CaseRow>) -> Group {
     Group {

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 /// profile on each wheel path: a sum of sinusoids with random phases whose amplitudes follow
 /// the displacement PSD `Gd(n) = Gd(n0)·(n/n0)^−2`, n0 = 0.1 cycle/m, between 0.011 and
 /// 2.83 cycle/m (ISO 8608's band for vehicle response), sampled every 0.05 m and
-/// interpolated linearly. Class C: Gd(n0) = 256e-6 m³. The two tracks (y > 0 left, y < 0
+/// interpolated by Catmull-Rom cubics (slope continuous). Class C: Gd(n0) = 256e-6 m³. The two tracks (y > 0 left, y < 0
 /// right) are independent; between ±`half_track_m` the height blends linearly.
 pub struct RoughPlane {
     /// The smooth plane underneath.
@@ -70,12 +70,26 @@ impl RoughPlane {
         Self::new(256e-6, length_m, 0.8, seed)
     }
 
+    /// Height and slope of a track at `x`: the Catmull-Rom cubic between samples, as the
+    /// road's own profiles (`dvres::road::TrackProfile::height_m`).
     fn track(&self, t: &[f64], x: f64) -> (f64, f64) {
         let u = (x / self.spacing_m).clamp(0.0, (t.len() - 2) as f64);
         let i = u.floor() as usize;
         let f = u - i as f64;
-        let z = t[i] * (1.0 - f) + t[i + 1] * f;
-        (z, (t[i + 1] - t[i]) / self.spacing_m)
+        let (a, b) = (t[i], t[i + 1]);
+        let before = if i > 0 { t[i - 1] } else { 2.0 * a - b };
+        let after = if i + 2 < t.len() {
+            t[i + 2]
+        } else {
+            2.0 * b - a
+        };
+        let (ta, tb) = (0.5 * (b - before), 0.5 * (after - a));
+        let chord = b - a;
+        let c2 = 3.0 * chord - 2.0 * ta - tb;
+        let c3 = ta + tb - 2.0 * chord;
+        let z = a + f * (ta + f * (c2 + f * c3));
+        let dz_du = ta + f * (2.0 * c2 + 3.0 * f * c3);
+        (z, dz_du / self.spacing_m)
     }
 }
 
