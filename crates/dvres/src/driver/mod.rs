@@ -338,34 +338,27 @@ impl DriverVehicle {
     }
 
     /// What a driver knows of `vehicle`: its steering ratio and stop, mass, wheel radius,
-    /// drag, and a two-axle equivalent of its steady-state steering (seed 004 understeer):
-    /// axles ahead of the CG form the front group, the others the rear; with the groups'
-    /// cornering stiffness C_f, C_r and lever arms a, b, l = a + b and
-    /// K_us = m/l·(b/C_f − a/C_r) rad/(m/s²). Tandem scrub is ignored; the driver's offset
-    /// integral takes up what this misses.
+    /// drag, and its steady-state steering δ = κ·(l + K_us·v²) (seed 004 understeer) from
+    /// the linear single-track model with every axle in place
+    /// ([`crate::vehicle::Vehicle::steady_state_steering`]): each axle's cornering stiffness, its steer angle per unit of the reference axle's
+    /// (multi-axle Ackermann, seed 003 eq. 4–7) and its tires' pneumatic trail, so that
+    /// tandem scrub and the aligning moments enter l and K_us. What the linear model leaves
+    /// out (roll steer and camber, load transfer) the driver's learned gain takes up.
     pub fn from_vehicle(vehicle: &crate::vehicle::Vehicle) -> Self {
         let x = vehicle.axle_positions_m();
         let c = vehicle.axle_cornering_stiffness_npr();
         let x_cg = vehicle.cg_from_front_axle_m();
-        let (mut cf, mut cr, mut xf, mut xr) = (0.0, 0.0, 0.0, 0.0);
-        for (i, &xi) in x.iter().enumerate() {
-            let ci = c.get(i).copied().unwrap_or(0.0);
+        let (cf, cr) = x.iter().zip(c).fold((0.0, 0.0), |(f, r), (&xi, &ci)| {
             if xi < x_cg {
-                cf += ci;
-                xf += ci * xi;
+                (f + ci, r)
             } else {
-                cr += ci;
-                xr += ci * xi;
+                (f, r + ci)
             }
-        }
+        });
         let wheelbase = vehicle.wheelbase_m().max(0.5);
-        let (l, k_us) = if cf > 0.0 && cr > 0.0 {
-            let (xf, xr) = (xf / cf, xr / cr);
-            let (a, b) = (x_cg - xf, xr - x_cg);
-            let l = (a + b).max(0.5);
-            (l, vehicle.mass_kg() / l * (b / cf - a / cr))
-        } else {
-            (wheelbase, 0.0)
+        let (l, k_us) = match vehicle.steady_state_steering() {
+            Some(s) if cf > 0.0 && cr > 0.0 => (s.wheelbase_m.max(0.5), s.understeer_rad_per_mps2),
+            _ => (wheelbase, 0.0),
         };
         let aero = vehicle.params().aero;
         let mass = vehicle.mass_kg().max(1.0);

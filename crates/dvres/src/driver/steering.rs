@@ -47,7 +47,9 @@ use crate::sim::Observation;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct DriverVehicle {
-    /// Wheelbase (front axle to the mean of the rear axles), m. Default 2.62 (seed 002's CR-V).
+    /// Effective wheelbase l of the steady-state steering δ = κ·(l + K_us·v²), m: the
+    /// geometric wheelbase for two axles, longer with a tandem
+    /// ([`crate::vehicle::Vehicle::steady_state_steering`]). Default 2.62 (seed 002's CR-V).
     pub wheelbase_m: f64,
     /// Steering-wheel angle over road-wheel angle. Default 16.3 (seed 001).
     pub steering_ratio: f64,

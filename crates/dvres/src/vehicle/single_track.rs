@@ -43,6 +43,94 @@ pub fn brush_axle_force_n(cornering_stiffness_npr: f64, alpha_rad: f64, fz_n: f6
     cornering_stiffness_npr * t * f
 }
 
+/// Steady-state steering of the linear single-track model with every axle in place: the
+/// reference axle's road-wheel angle δ = κ·(l + K_us·v²) that holds path curvature κ at
+/// speed v ([`Vehicle::steady_state_steering`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyStateSteering {
+    /// Effective wheelbase l, m: δ/κ at walking speed. The geometric wheelbase for two axles;
+    /// longer with a tandem, whose axles scrub against each other.
+    pub wheelbase_m: f64,
+    /// Understeer gradient K_us, rad of road-wheel angle per m/s² of lateral acceleration
+    /// (positive: understeer).
+    pub understeer_rad_per_mps2: f64,
+}
+
+/// Slip angle at which the tires' pneumatic trail is taken (central difference), rad.
+const TRAIL_SLIP_RAD: f64 = 1e-3;
+/// Reference axle's road-wheel angle at which the axles' steer ratios are taken, rad: small
+/// enough that the Ackermann geometry's second-order terms vanish in f64.
+const STEER_PROBE_RAD: f64 = 1e-6;
+
+impl Vehicle {
+    /// The linear steady state of the N-axle single-track model (seed 001 §3): axle i at dᵢ
+    /// ahead of the CG with cornering stiffness Cᵢ ([`Vehicle::axle_cornering_stiffness_npr`]),
+    /// road-wheel angle sᵢ·δ (sᵢ its mean steer per unit of the reference axle's, seed 003
+    /// eq. 4–7) and its tires' pneumatic trail tᵢ = −∂Mz/∂α / ∂Fy/∂α at α = 0 and the static
+    /// load (0 for tire models without an aligning moment). With αᵢ = sᵢ·δ − β − dᵢ·κ, the
+    /// lateral balance Σ Cᵢαᵢ = m·v²·κ and the yaw balance Σ Cᵢ(dᵢ − tᵢ)αᵢ = 0 (the aligning
+    /// moments −tᵢ·Fᵢ included) give δ = κ·(l + K_us·v²) with, for eᵢ = dᵢ − tᵢ,
+    ///
+    /// `l = (ΣCd·ΣCe − ΣC·ΣCed) / (ΣCs·ΣCe − ΣC·ΣCes)`, `K_us = m·ΣCe / (ΣCs·ΣCe − ΣC·ΣCes)`.
+    ///
+    /// For two axles without trail this is l = a + b and K_us = m/l·(b/C_f − a/C_r) (seed 004).
+    /// `None` when no axle steers or the result is not a positive wheelbase.
+    pub fn steady_state_steering(&self) -> Option<SteadyStateSteering> {
+        let n = self.axles.len().min(MAX_AXLES);
+        let mut steer = [0.0_f64; MAX_AXLES];
+        self.axle_steer_angles(
+            STEER_PROBE_RAD * self.params.steering.ratio,
+            &mut steer[..n],
+        );
+        let x_cg = self.params.cg_from_front_axle_m;
+        let (mut s0, mut s1, mut e0, mut e1, mut d0, mut d1) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for (i, axle) in self.axles.iter().enumerate().take(n) {
+            let c = self.st_stiffness_npr[i];
+            let d = x_cg - axle.x_from_front_m;
+            let e =
+                d - self.pneumatic_trail_m(axle.static_load_n / (2 * axle.tires_per_side) as f64);
+            let si = steer[i] / STEER_PROBE_RAD;
+            s0 += c;
+            s1 += c * d;
+            e0 += c * e;
+            e1 += c * e * d;
+            d0 += c * si;
+            d1 += c * e * si;
+        }
+        let den = d0 * e0 - s0 * d1;
+        let wheelbase_m = (s1 * e0 - s0 * e1) / den;
+        let understeer_rad_per_mps2 = self.mass_kg * e0 / den;
+        (wheelbase_m.is_finite() && wheelbase_m > 0.0 && understeer_rad_per_mps2.is_finite())
+            .then_some(SteadyStateSteering {
+                wheelbase_m,
+                understeer_rad_per_mps2,
+            })
+    }
+
+    /// Pneumatic trail −∂Mz/∂α / ∂Fy/∂α of one tire at α = 0, κ = 0, no camber and load
+    /// `fz_n`, m (0 when the tire model gives no aligning moment or no side force).
+    fn pneumatic_trail_m(&self, fz_n: f64) -> f64 {
+        let at = |alpha: f64| {
+            self.tire.forces(&crate::tire::TireInput {
+                fz_n,
+                slip_angle_rad: alpha,
+                slip_ratio: 0.0,
+                camber_rad: 0.0,
+                road_friction: 1.0,
+                speed_mps: 20.0,
+            })
+        };
+        let (plus, minus) = (at(TRAIL_SLIP_RAD), at(-TRAIL_SLIP_RAD));
+        let dfy = plus.fy_n - minus.fy_n;
+        let trail = -(plus.mz_nm - minus.mz_nm) / dfy;
+        if dfy.abs() > 0.0 && trail.is_finite() {
+            trail
+        } else {
+            0.0
+        }
+    }
+}
+
 /// Per-axle outputs of the latest evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AxleOutput {
@@ -277,5 +365,81 @@ impl Plant for SingleTrackModel<'_> {
             })
             .collect();
         (n, channels)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tire::{CarcassParams, LinearTire};
+    use crate::vehicle::classes;
+    use crate::vehicle::TireSpec;
+
+    /// Closed forms against the same arithmetic in another order: roundoff only.
+    const CLOSED_FORM_REL: f64 = 1e-9;
+
+    /// `id` on linear tires of Cα 60 kN/rad and pneumatic trail `trail_m`.
+    fn on_linear_tires(id: &str, trail_m: f64) -> Vehicle {
+        let base = classes::builtin(id).expect("class");
+        let mut p = base.params().clone();
+        p.tire = TireSpec::Linear(LinearTire {
+            cornering_stiffness_npr: 60_000.0,
+            longitudinal_stiffness_n: 1.0e5,
+            pneumatic_trail_m: trail_m,
+            carcass: CarcassParams {
+                unloaded_radius_m: base.tire_model().unloaded_radius_m(),
+                ..CarcassParams::default()
+            },
+        });
+        Vehicle::from_params(p, None).expect("vehicle")
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= CLOSED_FORM_REL * b.abs().max(1e-12)
+    }
+
+    #[test]
+    fn two_axles_give_the_wheelbase_and_the_trail_shifted_understeer_gradient() {
+        for trail_m in [0.0, 0.04] {
+            let v = on_linear_tires("sedan", trail_m);
+            let s = v.steady_state_steering().expect("steers");
+            let c = v.axle_cornering_stiffness_npr();
+            let a = v.cg_from_front_axle_m();
+            let l = v.axle_positions_m()[1];
+            let b = l - a;
+            // Each axle's force acts the trail behind its axle: K = m/l·((b+t)/C_f − (a−t)/C_r).
+            let k = v.mass_kg() / l * ((b + trail_m) / c[0] - (a - trail_m) / c[1]);
+            assert!(close(s.wheelbase_m, l), "{} vs {l}", s.wheelbase_m);
+            assert!(
+                close(s.understeer_rad_per_mps2, k),
+                "{} vs {k}",
+                s.understeer_rad_per_mps2
+            );
+        }
+    }
+
+    #[test]
+    fn a_rear_tandem_lengthens_the_wheelbase_by_its_scrub() {
+        // Front axle C_f at a ahead of the CG, two equal rear axles C_r/2 at the tandem
+        // centre ± s/2: l_eff = l + (C_f + C_r)·s²/(4·C_f·l), K_us as for two axles.
+        let v = on_linear_tires("truck", 0.0);
+        let x = v.axle_positions_m();
+        let c = v.axle_cornering_stiffness_npr();
+        assert_eq!(x.len(), 3, "the truck has a rear tandem");
+        assert!(close(c[1], c[2]), "equal tandem axles");
+        let (cf, cr) = (c[0], c[1] + c[2]);
+        let l = 0.5 * (x[1] + x[2]);
+        let spread = x[2] - x[1];
+        let a = v.cg_from_front_axle_m();
+        let b = l - a;
+        let s = v.steady_state_steering().expect("steers");
+        let l_eff = l + (cf + cr) * spread * spread / (4.0 * cf * l);
+        let k = v.mass_kg() / l * (b / cf - a / cr);
+        assert!(close(s.wheelbase_m, l_eff), "{} vs {l_eff}", s.wheelbase_m);
+        assert!(
+            close(s.understeer_rad_per_mps2, k),
+            "{} vs {k}",
+            s.understeer_rad_per_mps2
+        );
     }
 }
