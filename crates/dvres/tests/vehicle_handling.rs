@@ -356,38 +356,20 @@ fn heavy_duty_reproduces_seed_003_table_5_and_rolls_over_where_the_seed_does() {
     assert!(rms < TABLE5_RMS_TOL, "RMS {rms:.4}");
 }
 
-/// The driver's steady-state steering against the full model's circle at low lateral
-/// acceleration: path curvature over the curvature δ/(l + K_us·v²) predicts.
-const TOL_STEADY_STEERING_REL: f64 = 0.08;
-
 /// What the driver knows of the vehicle's steady-state steering (the linear N-axle
 /// single-track model with tandem scrub and pneumatic trail,
 /// `Vehicle::steady_state_steering`) predicts the path curvature the full model drives at
-/// 40 km/h and a_y ≈ 0.5 m/s², for every class (Magic Formula tires, aligning moments on).
-/// Measured: 0.95 (truck) to 0.99 of the prediction; a two-axle equivalent without the
-/// trail or the tandem's scrub gave 0.85 (heavy_duty) and 0.87 (truck).
+/// 40 km/h and a_y 0.5 m/s², for every class (Magic Formula tires, aligning moments on);
+/// figures at `STEADY_STEERING_TOL_REL`.
 #[test]
 fn the_drivers_steady_state_steering_predicts_the_full_models_circle() {
-    let speed = 40.0 / 3.6;
+    use dvres::validation::assumptions::{steady_steering_ratio, STEADY_STEERING_TOL_REL};
     let mut misses = Vec::new();
     for id in classes::ids() {
-        let v = classes::builtin(id).expect("class").with_held_drive();
-        let dv = dvres::driver::DriverVehicle::from_vehicle(&v);
-        let kappa = 0.5 / (speed * speed);
-        let delta = dvres::driver::road_wheel_angle_rad(kappa, speed, &dv);
-        let sw_deg = (delta * v.steering_ratio()).to_degrees();
-        let t = circle(
-            &v,
-            &PlaneSurface::default(),
-            speed,
-            sw_deg,
-            10.0,
-            ModelKind::Full,
-            RunSpec::default().step_s,
-        );
-        let ratio = t.yaw_rate_radps[last(&t)] / speed / kappa;
-        if (ratio - 1.0).abs() > TOL_STEADY_STEERING_REL {
-            misses.push(format!("{id}: {ratio:.3}"));
+        let v = classes::builtin(id).expect("class");
+        match steady_steering_ratio(&v, 40.0) {
+            Ok(ratio) if (ratio - 1.0).abs() <= STEADY_STEERING_TOL_REL => {}
+            other => misses.push(format!("{id}: {other:?}")),
         }
     }
     assert!(

@@ -1,6 +1,7 @@
 //! Audit assumptions: the friction the tires are given (tire class, measured-channel
 //! conversion, percentile), Lamm's design consistency, the driver's steering delays, the
-//! damping of the driver–vehicle loop and the interpolation each channel actually gets. Each case checks the assumption's arithmetic
+//! damping of the driver–vehicle loop, the driver's steady-state steering and the
+//! interpolation each channel actually gets. Each case checks the assumption's arithmetic
 //! against its source and shows what it changes in a closed-loop result.
 
 use super::support::{arc_road, bisect};
@@ -46,6 +47,7 @@ pub fn group(_options: ValidationOptions) -> Group {
     rows.extend(lamm_g31());
     rows.extend(driver_delays());
     rows.extend(loop_damping());
+    rows.extend(steady_steering());
     Group {
         title: "Audit assumptions".into(),
         method: "Friction by tire class (truck / bus tires reach 0.75 of the passenger-car μ, \
@@ -56,7 +58,10 @@ pub fn group(_options: ValidationOptions) -> Group {
                  CCR_S and V85 on the G31 curve, the steering delays of the limit runs' \
                  test driver against a human driver class on one curve, and the damping of \
                  the driver–vehicle loop of every class: held speed on a straight level \
-                 road from a 0.3 m offset, the largest offset after 20 s."
+                 road from a 0.3 m offset, the largest offset after 20 s; and the driver's \
+                 steady-state steering δ = κ·(l + K_us·v²) from the linear N-axle \
+                 single-track model (tandem scrub, pneumatic trail) against the full \
+                 model's open-loop circle at a_y 0.5 m/s²."
             .into(),
         quick_note: None,
         rows,
@@ -414,6 +419,80 @@ fn loop_damping() -> Vec<CaseRow> {
                 Value::num(straight_road_weave_m(vehicle, kmh), "m", 3),
                 Tolerance::Absolute(WEAVE_SETTLED_TOL_M),
             ));
+        }
+    }
+    rows
+}
+
+/// Lateral acceleration of the steady-steering circles, m/s² (the linear range).
+pub const STEADY_STEERING_AY_MPS2: f64 = 0.5;
+/// Largest miss of the full model's path curvature against the driver's prediction at
+/// 40 km/h, relative. Measured 0.95 (truck) to 0.99 of the prediction; a two-axle
+/// equivalent without the tandem's scrub or the tires' trail gave 0.85 (heavy_duty) and
+/// 0.87 (truck).
+pub const STEADY_STEERING_TOL_REL: f64 = 0.08;
+/// Speeds of the steady-steering rows, km/h: scored at the first, shown at the others
+/// (what the linear model leaves out, roll steer and camber among it, grows with v²; the
+/// driver's learned gain takes it up while cornering).
+const STEADY_STEERING_SPEEDS_KMH: [f64; 3] = [40.0, 80.0, 100.0];
+
+/// The full model's steady path curvature over the curvature the driver's steady-state
+/// steering predicts, for `vehicle` (held drive) at `speed_kmh`: the steering wheel is set
+/// to δ = κ·(l + K_us·v²)·ratio for κ = a_y/v² at [`STEADY_STEERING_AY_MPS2`] (ramped in over
+/// 1 s), the speed held, and the yaw rate over the speed read after 10 s. `Err` when the run
+/// does not reach its steady state.
+pub fn steady_steering_ratio(
+    vehicle: &crate::vehicle::Vehicle,
+    speed_kmh: f64,
+) -> Result<f64, String> {
+    let held = vehicle.with_held_drive();
+    let v = kmh_to_mps(speed_kmh);
+    let dv = DriverVehicle::from_vehicle(&held);
+    let kappa = STEADY_STEERING_AY_MPS2 / (v * v);
+    let sw_deg =
+        (crate::driver::road_wheel_angle_rad(kappa, v, &dv) * dv.steering_ratio).to_degrees();
+    let t = super::support::steady(super::support::circle(
+        &held,
+        &PlaneSurface::default(),
+        v,
+        sw_deg,
+        sw_deg.abs(),
+        10.0,
+        sim::ModelKind::Full,
+        RunSpec::default().step_s,
+    )?)?;
+    Ok(super::support::tail_mean(&t.yaw_rate_radps, 10) / v / kappa)
+}
+
+/// The driver's steady-state steering against the full model for every built-in class.
+fn steady_steering() -> Vec<CaseRow> {
+    let source = "full model's open-loop circle";
+    let mut rows = Vec::new();
+    for id in classes::ids() {
+        let Some(v) = classes::builtin(id) else {
+            continue;
+        };
+        for (k, kmh) in STEADY_STEERING_SPEEDS_KMH.into_iter().enumerate() {
+            let case = format!(
+                "{id} at {kmh} km/h, a_y {STEADY_STEERING_AY_MPS2} m/s²: path curvature over \
+                 the driver's steady-state prediction"
+            );
+            rows.push(match steady_steering_ratio(&v, kmh) {
+                Ok(ratio) if k == 0 => CaseRow::scored(
+                    case,
+                    source,
+                    Value::num(1.0, "", 3),
+                    Value::num(ratio, "", 3),
+                    Tolerance::Relative(STEADY_STEERING_TOL_REL),
+                ),
+                Ok(ratio) => CaseRow::info(
+                    case,
+                    source,
+                    Value::num(1.0, "", 3),
+                    Value::num(ratio, "", 3),
+                ),
+                Err(e) => CaseRow::error(case, source, e),
+            });
         }
     }
     rows
