@@ -340,10 +340,11 @@ impl DriverVehicle {
     /// What a driver knows of `vehicle`: its steering ratio and stop, mass, wheel radius,
     /// drag, and its steady-state steering δ = κ·(l + K_us·v²) (seed 004 understeer) from
     /// the linear single-track model with every axle in place
-    /// ([`crate::vehicle::Vehicle::steady_state_steering`]): each axle's cornering stiffness, its steer angle per unit of the reference axle's
-    /// (multi-axle Ackermann, seed 003 eq. 4–7) and its tires' pneumatic trail, so that
-    /// tandem scrub and the aligning moments enter l and K_us. What the linear model leaves
-    /// out (roll steer and camber, load transfer) the driver's learned gain takes up.
+    /// ([`crate::vehicle::Vehicle::steady_state_steering`]): each axle's cornering
+    /// stiffness, its steer angle per unit of the reference axle's (multi-axle Ackermann,
+    /// seed 003 eq. 4–7) and its tires' pneumatic trail, so that tandem scrub and the
+    /// aligning moments enter l and K_us. What the linear model leaves out (camber with
+    /// body roll, load transfer) the driver's learned gain takes up.
     pub fn from_vehicle(vehicle: &crate::vehicle::Vehicle) -> Self {
         let x = vehicle.axle_positions_m();
         let c = vehicle.axle_cornering_stiffness_npr();

@@ -432,7 +432,7 @@ pub const STEADY_STEERING_AY_MPS2: f64 = 0.5;
 /// 0.87 (truck).
 pub const STEADY_STEERING_TOL_REL: f64 = 0.08;
 /// Speeds of the steady-steering rows, km/h: scored at the first, shown at the others
-/// (what the linear model leaves out, roll steer and camber among it, grows with v²; the
+/// (what the linear model leaves out, camber with body roll among it, grows with v²; the
 /// driver's learned gain takes it up while cornering).
 const STEADY_STEERING_SPEEDS_KMH: [f64; 3] = [40.0, 80.0, 100.0];
 

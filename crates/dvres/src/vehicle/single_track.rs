@@ -107,8 +107,9 @@ impl Vehicle {
             })
     }
 
-    /// Pneumatic trail −∂Mz/∂α / ∂Fy/∂α of one tire at α = 0, κ = 0, no camber and load
-    /// `fz_n`, m (0 when the tire model gives no aligning moment or no side force).
+    /// Pneumatic trail −∂Mz/∂α / ∂Fy/∂α of one tire at α = 0, κ = 0, no camber, load `fz_n`
+    /// and 20 m/s (above the Magic Formula's low-speed fade), m; 0 when the tire model gives
+    /// no aligning moment or no side force.
     fn pneumatic_trail_m(&self, fz_n: f64) -> f64 {
         let at = |alpha: f64| {
             self.tire.forces(&crate::tire::TireInput {
