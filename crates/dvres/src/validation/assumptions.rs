@@ -36,8 +36,6 @@ const RUN_FAILED_EXCESS_M: f64 = 10.0;
 /// Bisection of a lane-departure limit, km/h.
 const LIMIT_BISECTION_KMH: f64 = 0.5;
 
-const G31: &str = include_str!("../../../../road-samples/g31.json");
-
 /// The group of the page.
 pub fn group(_options: ValidationOptions) -> Group {
     let mut rows = Vec::new();
@@ -205,7 +203,10 @@ fn tire_class() -> Vec<CaseRow> {
 fn lamm_g31() -> Vec<CaseRow> {
     let source =
         "Lamm et al. 1999: CCR_S = (L1/2R + Lc/R + L2/2R)/L·63700, V85 = 1e6/(8270 + 8.01·CCR_S)";
-    let road = match import(G31.as_bytes(), Some("application/json")) {
+    let road = match import(
+        super::support::G31_JSON.as_bytes(),
+        Some("application/json"),
+    ) {
         Ok(i) => i.road,
         Err(e) => return vec![CaseRow::error("G31 CCR_S", source, e.to_string())],
     };

@@ -31,19 +31,6 @@ out) converge. Tried: the same run at 0.005 s is within 0.13 % of the runs at 0.
 their metrics converge), and a longer lag would change the tire. Not fixed: it needs the \
 spin and slip states stepped implicitly (their 2 × 2 linear system solved over the step).";
 
-/// The G31 road of seed 002 §4 (MQ interpolation, ISO 8608 class B profile).
-const G31_JSON: &str = r#"{
-  "name": "G31 provincial highway (seed 002 §4)",
-  "design_speed_kmh": 80, "posted_speed_kmh": 80, "lane_width_m": 3.75,
-  "radius_m":       [[0, null], [150, null], [210, 287.0], [420, 287.0], [480, null], [700, null]],
-  "cross_slope":    [[0, -0.02], [150, -0.02], [210, 0.054], [420, 0.054], [480, -0.02], [700, -0.02]],
-  "grade":          [[0, 0.0], [700, 0.0]],
-  "friction_left":  [[0, 0.7], [700, 0.7]],
-  "friction_right": [[0, 0.7], [700, 0.7]],
-  "roughness": { "iso8608_class": "B", "seed": 0 },
-  "interpolation": { "method": "mq", "shape_parameter_m": null }
-}"#;
-
 /// The audit's constant-speed run of `id` at `speed_kmh` with integrator step `step_s`; with
 /// `held` its drive held as in the limit runs ([`crate::vehicle::Vehicle::with_held_drive`]),
 /// else the vehicle's own driveline.
@@ -121,7 +108,10 @@ pub fn group(options: ValidationOptions) -> Group {
     } else {
         &[("suv", 80.0), ("truck", 60.0), ("heavy_duty", 40.0)]
     };
-    let road = match import(G31_JSON.as_bytes(), Some("application/json")) {
+    let road = match import(
+        super::support::G31_JSON.as_bytes(),
+        Some("application/json"),
+    ) {
         Ok(i) => i.road,
         Err(e) => {
             rows.push(CaseRow::error("convergence", "—", e.to_string()));

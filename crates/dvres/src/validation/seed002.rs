@@ -18,19 +18,6 @@ use crate::road::{import, Curve, Road};
 use crate::units::{kmh_to_mps, G_MPS2};
 use crate::vehicle::{classes, Vehicle};
 
-/// The G31 curve as DESIGN §4 gives it (the same road as `road-samples/g31.json`).
-const G31_JSON: &str = r#"{
-  "name": "G31 provincial highway, curve near Shaoxing (seed 002 §4)",
-  "design_speed_kmh": 80, "posted_speed_kmh": 80, "lane_width_m": 3.75,
-  "radius_m":       [[0, null], [150, null], [210, 287.0], [420, 287.0], [480, null], [700, null]],
-  "cross_slope":    [[0, -0.02], [150, -0.02], [210, 0.054], [420, 0.054], [480, -0.02], [700, -0.02]],
-  "grade":          [[0, 0.0], [700, 0.0]],
-  "friction_left":  [[0, 0.7], [700, 0.7]],
-  "friction_right": [[0, 0.7], [700, 0.7]],
-  "roughness": { "iso8608_class": "B", "seed": 0 },
-  "interpolation": { "method": "mq", "shape_parameter_m": null }
-}"#;
-
 /// Point-mass lateral force over the arc of a table-3 run (seed 002 eq. 7) against the
 /// vehicle's mean total lateral tire force on the arc, as a share of the centripetal force
 /// m·v²/R: the errors (driver oscillation, the PI's speed error, as the friction demand of
@@ -44,7 +31,10 @@ fn run_error(e: impl std::fmt::Display) -> String {
 
 fn g31_rows() -> Vec<CaseRow> {
     let source = "seed 002 §4 (G31, CR-V, dry: 75 km/h)";
-    let road: Road = match import(G31_JSON.as_bytes(), Some("application/json")) {
+    let road: Road = match import(
+        super::support::G31_JSON.as_bytes(),
+        Some("application/json"),
+    ) {
         Ok(i) => i.road,
         Err(e) => return vec![CaseRow::error("G31", source, e.to_string())],
     };

@@ -5,6 +5,11 @@ use crate::sim::open_loop::{OpenLoop, OpenLoopSpec, Signal, SpeedInput};
 use crate::sim::{run_with, ModelKind, RunSpec, SimOptions, Telemetry, Termination};
 use crate::vehicle::Vehicle;
 
+/// The G31 road of seed 002 §4 (R 287 m, e 5.4 %, MQ interpolation, ISO 8608 class B
+/// profile), as `road-samples/g31.json` gives it. Its georeference turns the world frame by
+/// 0.3 rad, which no metric depends on.
+pub const G31_JSON: &str = include_str!("../../../../road-samples/g31.json");
+
 /// A steady open-loop circle: the steering wheel ramps to `sw_deg` at `ramp_deg_per_s` from
 /// 0.5 s, the speed is held by the open-loop PI, the run lasts `secs`. Spin and off-road
 /// limits are lifted (a circle leaves the straight lane by design). Returns the telemetry
