@@ -1,7 +1,7 @@
 //! `roadaudit simulate FILE --vehicle V --speed-kmh S [--condition C] [--out telemetry.csv] [--open-loop SPEC.json]
 //! [--from-m S0] [--to-m S1]`: one run's full telemetry as the contract CSV (DESIGN §7).
 //!
-//! Closed loop (default): the audit's driver ([`PreviewDriver::for_vehicle`], the same
+//! Closed loop (default): the audit's driver ([`dvres::driver::PreviewDriver::for_vehicle`], the same
 //! construction as the audit's runs) at constant target speed, from the start of the
 //! road (or `--from-m`) to its end (or `--to-m`), starting at the target speed. With
 //! `--open-loop`, the manoeuvre of an `OpenLoopSpec` JSON file drives instead.

@@ -6,7 +6,7 @@
 //! round-trip form (CSV, JSON) or fixed decimals (SVG), no timestamps.
 //!
 //! Maps need plan coordinates: [`sample_plan`] samples the road's reference line
-//! ([`Surface::centerline`]) once; the service stores that polyline beside the road so a
+//! ([`dvres::road::Surface::centerline`]) once; the service stores that polyline beside the road so a
 //! report can be drawn without rebuilding the road model.
 
 use std::fmt::Write as _;

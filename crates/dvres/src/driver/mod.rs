@@ -308,7 +308,7 @@ impl DriverVehicle {
     /// understeer (its axle loads include the kingpin load) and envelope
     /// ([`Self::from_vehicle`]), with the combination's mass and the cornering stiffness of
     /// all its tires, so that the lateral lag m·v/ΣC of the preview's feed-forward
-    /// ([`steering`] module docs) and the speed controller's inertia are the whole
+    /// ([`PreviewSteering`]'s module docs) and the speed controller's inertia are the whole
     /// combination's; the tractor's drag over the combination's mass; the trailer's geometry,
     /// so that the driver centres the swept path of both units on the lane
     /// ([`DriverVehicle::envelope_centring_m`]). The trailer's own lag behind the tractor does

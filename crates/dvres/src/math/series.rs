@@ -11,10 +11,10 @@
 /// Largest |z| for which [`atan_mf`] sums its Taylor series instead of calling the library:
 /// the first omitted term, z¹⁵/15, is then below 7·10⁻¹⁷, i.e. the sum is exact to the last
 /// bits of a double.
-const SERIES_MAX_ATAN: f64 = 0.1;
+pub const SERIES_MAX_ATAN: f64 = 0.1;
 /// Largest |x| for which [`sin_mf`] and [`cos_mf`] sum their series (first omitted terms
 /// x¹³/13! and x¹⁴/14!, below 2·10⁻¹⁹).
-const SERIES_MAX_SIN_COS: f64 = 0.2;
+pub const SERIES_MAX_SIN_COS: f64 = 0.2;
 
 /// atan z: the Taylor series z − z³/3 + … − z¹³/13 for |z| ≤ [`SERIES_MAX_ATAN`], else the library.
 #[inline]
@@ -62,7 +62,7 @@ pub fn cos_mf(x: f64) -> f64 {
 
 /// Largest |x| for which [`asin_mf`] sums its series (first omitted term ≈ 0.0085·x¹⁵,
 /// below 10⁻¹⁷ of the result).
-const SERIES_MAX_ASIN: f64 = 0.1;
+pub const SERIES_MAX_ASIN: f64 = 0.1;
 
 /// asin x: the Taylor series to x¹³ for |x| ≤ [`SERIES_MAX_ASIN`], else the library.
 #[inline]
@@ -82,7 +82,7 @@ pub fn asin_mf(x: f64) -> f64 {
 
 /// Largest |x| for which [`tan_mf`] sums its series (first omitted term ≈ 0.0006·x¹⁷,
 /// below 10⁻¹⁸ of the result).
-const SERIES_MAX_TAN: f64 = 0.1;
+pub const SERIES_MAX_TAN: f64 = 0.1;
 
 /// tan x: the Taylor series to x¹⁵ for |x| ≤ [`SERIES_MAX_TAN`], else the library.
 #[inline]

@@ -375,7 +375,7 @@ impl Interpolant {
 }
 
 /// Intervals at each end of a channel evaluated by the end cubic instead of MQ.
-const END_INTERVALS: usize = 3;
+pub const END_INTERVALS: usize = 3;
 /// Fewest samples for which the end cubics apply: 2·[`END_INTERVALS`] end intervals plus
 /// at least one interior MQ interval. Shorter channels are MQ throughout.
 pub const MIN_SAMPLES_END_CUBIC: usize = 2 * END_INTERVALS + 2;

@@ -1,5 +1,5 @@
 //! Validation of a road description (DESIGN §4): a road as read — every sample with its
-//! location in the file ([`RawRoad`], what the format parsers produce) — checked once into a
+//! location in the file (`RawRoad`, what the format parsers produce) — checked once into a
 //! [`RoadSpec`] the rest of the engine trusts. A programmatic [`RoadSpec`] goes through the
 //! same rules via [`RoadSpec::validated`] (locations `channel[i][c]`).
 //!

@@ -7,8 +7,8 @@
 //! functions are polynomial instead of libm's: `wide`'s (Cephes / Agner Fog's vector class
 //! library, about 1 ulp), and for sine and cosine, whose arguments here are bounded by the
 //! shape factor times π/2, a Taylor sum on the argument reflected into [−π/2, π/2]
-//! ([`sin_mf`], [`cos_mf`]); so a lane agrees with the scalar evaluation to roundoff (the test
-//! below holds it to [`TOL_LANE_REL`] of μ·Fz). A vehicle's tires are evaluated in groups of
+//! (`sin_mf`, `cos_mf`); so a lane agrees with the scalar evaluation to roundoff (the test
+//! below holds it to `TOL_LANE_REL` of μ·Fz). A vehicle's tires are evaluated in groups of
 //! four ([`super::TireModel::forces_batch`]): a car in one call, `heavy_duty`'s 16 tires in
 //! four. It is the model's hot path (two thirds of a simulation's time in the scalar form).
 
