@@ -3,10 +3,9 @@
 //! the tractor-semitrailer settles on the lane centre. A loop that rings or diverges here
 //! would make every limit speed depend on where a run starts and call lane departures that
 //! the road does not cause. The runs are the validation page's
-//! ([`dvres::validation::assumptions::straight_road_weave_m`]).
+//! ([`dvres::validation::assumptions::straight_road_weaves`]).
 
-use dvres::audit::AuditVehicleRef;
-use dvres::validation::assumptions::{straight_road_weave_m, WEAVE_SETTLED_TOL_M, WEAVE_SETTLE_S};
+use dvres::validation::assumptions::{straight_road_weaves, WEAVE_SETTLED_TOL_M, WEAVE_SETTLE_S};
 use dvres::vehicle::classes;
 
 /// Test speeds, km/h: the speeds at which the audit's curves govern heavy vehicles.
@@ -14,27 +13,17 @@ const SPEEDS_KMH: [f64; 3] = [60.0, 80.0, 100.0];
 
 #[test]
 fn every_class_settles_on_the_lane_centre_of_a_straight_road_at_60_to_100_kmh() {
-    let rigid: Vec<_> = classes::ids()
-        .iter()
-        .map(|id| classes::builtin(id).expect("class"))
-        .collect();
-    let combination = classes::builtin_combination("tractor_semitrailer").expect("class");
-    let vehicles: Vec<AuditVehicleRef<'_>> = rigid
-        .iter()
-        .map(AuditVehicleRef::from)
-        .chain([AuditVehicleRef::from(&combination)])
-        .collect();
+    let weaves = straight_road_weaves(&SPEEDS_KMH);
+    // Every built-in class and the tractor-semitrailer, at every speed.
+    assert_eq!(weaves.len(), (classes::ids().len() + 1) * SPEEDS_KMH.len());
     let mut failures = Vec::new();
     let mut worst = (0.0_f64, String::new());
-    for vehicle in vehicles {
-        for kmh in SPEEDS_KMH {
-            let weave = straight_road_weave_m(vehicle, kmh);
-            if weave > worst.0 {
-                worst = (weave, format!("{} at {kmh} km/h", vehicle.id()));
-            }
-            if weave > WEAVE_SETTLED_TOL_M {
-                failures.push(format!("{} at {kmh} km/h: {weave:.3} m", vehicle.id()));
-            }
+    for (id, kmh, weave) in weaves {
+        if weave > worst.0 {
+            worst = (weave, format!("{id} at {kmh} km/h"));
+        }
+        if weave > WEAVE_SETTLED_TOL_M {
+            failures.push(format!("{id} at {kmh} km/h: {weave:.3} m"));
         }
     }
     println!(

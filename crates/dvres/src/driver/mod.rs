@@ -349,16 +349,12 @@ impl DriverVehicle {
         let x = vehicle.axle_positions_m();
         let c = vehicle.axle_cornering_stiffness_npr();
         let x_cg = vehicle.cg_from_front_axle_m();
-        let (cf, cr) = x.iter().zip(c).fold((0.0, 0.0), |(f, r), (&xi, &ci)| {
-            if xi < x_cg {
-                (f + ci, r)
-            } else {
-                (f, r + ci)
-            }
-        });
+        // Axles on both sides of the CG (each with a positive cornering stiffness, checked
+        // when the vehicle was built), or no steady state to speak of.
+        let straddles_cg = x.iter().any(|&xi| xi < x_cg) && x.iter().any(|&xi| xi >= x_cg);
         let wheelbase = vehicle.wheelbase_m().max(0.5);
         let (l, k_us) = match vehicle.steady_state_steering() {
-            Some(s) if cf > 0.0 && cr > 0.0 => (s.wheelbase_m.max(0.5), s.understeer_rad_per_mps2),
+            Some(s) if straddles_cg => (s.wheelbase_m.max(0.5), s.understeer_rad_per_mps2),
             _ => (wheelbase, 0.0),
         };
         let aero = vehicle.params().aero;
@@ -382,7 +378,7 @@ impl DriverVehicle {
         } else {
             front_m
         };
-        let c_total = cf + cr;
+        let c_total: f64 = c.iter().sum();
         Self {
             wheelbase_m: l,
             steering_ratio: vehicle.steering_ratio(),

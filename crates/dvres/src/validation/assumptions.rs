@@ -394,9 +394,10 @@ pub fn straight_road_weave_m(vehicle: AuditVehicleRef<'_>, speed_kmh: f64) -> f6
 /// Speeds of the loop-damping rows, km/h.
 const WEAVE_SPEEDS_KMH: [f64; 2] = [80.0, 100.0];
 
-/// The weave of every built-in class and the tractor-semitrailer at [`WEAVE_SPEEDS_KMH`].
-fn loop_damping() -> Vec<CaseRow> {
-    let source = "a damped loop: the offset decays";
+/// The weave ([`straight_road_weave_m`]) of every built-in class and the
+/// tractor-semitrailer at each of `speeds_kmh`: (vehicle id, speed km/h, weave m), the
+/// vehicles in [`classes::ids`] order, then the combination.
+pub fn straight_road_weaves(speeds_kmh: &[f64]) -> Vec<(String, f64, f64)> {
     let rigid: Vec<_> = classes::ids()
         .iter()
         .filter_map(|id| classes::builtin(id))
@@ -406,23 +407,37 @@ fn loop_damping() -> Vec<CaseRow> {
         .iter()
         .map(AuditVehicleRef::from)
         .chain(combination.as_ref().map(AuditVehicleRef::from));
-    let mut rows = Vec::new();
+    let mut weaves = Vec::new();
     for vehicle in vehicles {
-        for kmh in WEAVE_SPEEDS_KMH {
-            rows.push(CaseRow::scored(
-                format!(
-                    "{} at {kmh} km/h, straight road from {WEAVE_OFFSET0_M} m: offset after \
-                     {WEAVE_SETTLE_S} s",
-                    vehicle.id()
-                ),
-                source,
-                Value::num(0.0, "m", 3),
-                Value::num(straight_road_weave_m(vehicle, kmh), "m", 3),
-                Tolerance::Absolute(WEAVE_SETTLED_TOL_M),
+        for &kmh in speeds_kmh {
+            weaves.push((
+                vehicle.id().to_string(),
+                kmh,
+                straight_road_weave_m(vehicle, kmh),
             ));
         }
     }
-    rows
+    weaves
+}
+
+/// The weave of every built-in class and the tractor-semitrailer at [`WEAVE_SPEEDS_KMH`].
+fn loop_damping() -> Vec<CaseRow> {
+    let source = "a damped loop: the offset decays";
+    straight_road_weaves(&WEAVE_SPEEDS_KMH)
+        .into_iter()
+        .map(|(id, kmh, weave)| {
+            CaseRow::scored(
+                format!(
+                    "{id} at {kmh} km/h, straight road from {WEAVE_OFFSET0_M} m: offset after \
+                     {WEAVE_SETTLE_S} s"
+                ),
+                source,
+                Value::num(0.0, "m", 3),
+                Value::num(weave, "m", 3),
+                Tolerance::Absolute(WEAVE_SETTLED_TOL_M),
+            )
+        })
+        .collect()
 }
 
 /// Lateral acceleration of the steady-steering circles, m/s² (the linear range).

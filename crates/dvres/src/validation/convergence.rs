@@ -181,10 +181,7 @@ const SAMPLES: [(&str, &str); 7] = [
         "field_tests.json",
         include_str!("../../../../road-samples/field_tests.json"),
     ),
-    (
-        "g31.json",
-        include_str!("../../../../road-samples/g31.json"),
-    ),
+    ("g31.json", super::support::G31_JSON),
     (
         "mountain.json",
         include_str!("../../../../road-samples/mountain.json"),
@@ -265,7 +262,7 @@ fn samples_sweep() -> Vec<CaseRow> {
     }
     for (id, w, cases) in worst {
         for ((d, case), metric) in w.into_iter().zip(["F_RMS", "LTR max"]) {
-            let row = CaseRow::scored(
+            rows.push(CaseRow::scored(
                 format!(
                     "{id}, {cases} runs over the road samples (a_y 2 and 3.5 m/s², dry): \
                      largest change of {metric} ({case})"
@@ -274,8 +271,7 @@ fn samples_sweep() -> Vec<CaseRow> {
                 Value::num(0.0, "%", 2),
                 Value::num(100.0 * d, "%", 2),
                 Tolerance::Absolute(100.0 * TOL_STEP_REL),
-            );
-            rows.push(row);
+            ));
         }
     }
     rows
